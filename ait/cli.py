@@ -1,0 +1,35 @@
+"""The ``ait`` command: one entry point for everything a user of the rig does.
+
+Each subcommand lives in its own module, which exposes ``add_parser(subparsers)``; modules are
+imported when the command line is parsed, so ``ait --help`` stays fast enough to call from scripts.
+"""
+
+import argparse
+import importlib
+import sys
+
+SUBCOMMANDS = (
+    "ait.runtime.cli",      # ait run, ait lockstep, ait services
+    "ait.launcher.cli",     # ait rig up | check
+    "ait.tools.health",     # ait health
+    "ait.tools.logs",       # ait log
+    "ait.tools.spy",        # ait spy
+    "ait.tools.msggen",     # ait msgs
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="ait", description=__doc__.splitlines()[0])
+    subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for module in SUBCOMMANDS:
+        importlib.import_module(module).add_parser(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return args.func(args) or 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

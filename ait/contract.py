@@ -1,0 +1,51 @@
+"""The channel contract: every channel of the rig, its message type, nominal rate and meaning.
+
+The one place that says which type travels on which channel. Services name channels; the runtime
+looks the type up here, decodes with it and validates with ``ait.validation``. Units, frames and
+quaternion order are written in each type's ``.lcm`` file under ``messages/``.
+"""
+
+from dataclasses import dataclass
+
+from ait import msgs
+
+
+@dataclass(frozen=True)
+class Channel:
+    name: str
+    type: type
+    rate_hz: float | None  # nominal publication rate; None: on demand
+    doc: str
+    simulation_only: bool = False
+
+
+def _channels(*channels: Channel) -> dict[str, Channel]:
+    return {c.name: c for c in channels}
+
+
+CHANNELS: dict[str, Channel] = _channels(
+    Channel("WAM_STATE", msgs.wam_state_t, 500.0, "joint positions, velocities, torques, safety state"),
+    Channel("WAM_COMMAND", msgs.wam_command_t, 500.0, "joint torques (the WAM is torque-controlled)"),
+    Channel("WAM_FT", msgs.wam_ft_t, 500.0, "wrist force and torque, sensor frame"),
+    Channel("HAND_STATE", msgs.hand_state_t, 40.0, "spread, inner/outer finger angles, breakaway, pad forces"),
+    Channel("HAND_COMMAND", msgs.hand_command_t, 40.0, "per-motor velocity or position command"),
+    Channel("CAMERA_RGBD", msgs.camera_rgbd_t, 10.0, "RGB-D frame with intrinsics and camera pose"),
+    Channel("NEURAL_BINS", msgs.neural_bins_t, 50.0, "threshold crossings per channel, 30 or 20 ms bins"),
+    Channel("USER_COMMAND", msgs.user_command_t, 50.0, "end-effector velocity and grasp velocity from the user"),
+    Channel("OBJECTS", msgs.objects_t, 5.0, "tracked objects: type, pose, score, track id"),
+    Channel("SERVO_TARGET", msgs.servo_target_t, 50.0, "desired end-effector motion, hand command, compliance"),
+    Channel("ASSIST_STATUS", msgs.assist_status_t, 50.0, "goal probabilities, grasp, progress, alpha, mode"),
+    Channel("SIM_TRUTH", msgs.sim_truth_t, 30.0, "ground-truth object poses and contacts", simulation_only=True),
+    Channel("SIM_CONTROL", msgs.sim_control_t, None, "reset, spawn, remove or place objects", simulation_only=True),
+    Channel("SIM_EVENT", msgs.sim_event_t, None, "answer to each SIM_CONTROL request", simulation_only=True),
+    Channel("TASK", msgs.task_t, None, "the experimenter's instruction to the subject"),
+    Channel("TRIAL_EVENT", msgs.trial_event_t, None, "trial start, grasp, drop, transfer, success, timeout"),
+    Channel("HEARTBEAT", msgs.heartbeat_t, 1.0, "liveness, rates, lateness, rejects of every service"),
+)
+
+
+def channel(name: str) -> Channel:
+    try:
+        return CHANNELS[name]
+    except KeyError:
+        raise KeyError(f"channel {name!r} is not in the contract (ait/contract.py)") from None

@@ -1,0 +1,1 @@
+"""Command-line tools around the rig: message generation, logs, lcm-spy, health checks."""

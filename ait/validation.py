@@ -1,0 +1,247 @@
+"""Validation of every message type: what a decoded message must satisfy to be acted on.
+
+The runtime calls :func:`validate` on every message it receives and publishes. A structural check
+is derived from the generated type itself (floating-point fields finite, variable-length arrays as
+long as their size field, nested types recursively); the rules below add what the types cannot say:
+enum ranges, unit quaternions, value ranges and byte-array sizes. Reasons are short and free of
+values, so that they can be counted per reason.
+"""
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from ait import msgs
+
+# Contract-level bounds: beyond these a value is absurd whatever the service's own limits.
+MAX_USER_SPEED_M_S = 2.0
+MAX_ANGULAR_SPEED_RAD_S = 2 * math.pi
+MAX_FINGER_SPEED_RAD_S = 10.0
+INNER_LINK_MAX_RAD = 2.443
+SPREAD_MAX_RAD = math.pi
+ANGLE_TOLERANCE_RAD = 0.1  # measured angles may overshoot their range slightly
+QUATERNION_NORM_TOLERANCE = 1e-3
+
+
+class InvalidMessage(ValueError):
+    """A message that decoded but must not be acted on; ``reason`` is stable and countable."""
+
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
+def validate(msg) -> None:
+    """Raises :class:`InvalidMessage` if ``msg`` breaks the contract of its type."""
+    _check_structure(msg)
+    rule = _RULES.get(type(msg))
+    if rule is not None:
+        rule(msg)
+
+
+def check(condition: bool, reason: str) -> None:
+    if not condition:
+        raise InvalidMessage(reason)
+
+
+# --- structure, derived from the generated type ------------------------------------------------
+
+_FLOATS = frozenset({"double", "float"})
+_PRIMITIVES = frozenset({"int8_t", "int16_t", "int32_t", "int64_t", "boolean", "byte", "string"}) | _FLOATS
+
+
+def _check_structure(msg) -> None:
+    for name, typename, dims in zip(msg.__slots__, msg.__typenames__, msg.__dimensions__):
+        value = getattr(msg, name)
+        if dims is not None:
+            size = dims[0]
+            if isinstance(size, str):
+                check(len(value) == getattr(msg, size), f"length of {name}")
+            if typename in _FLOATS:
+                check(all(map(math.isfinite, value)), f"non-finite {name}")
+            elif typename not in _PRIMITIVES:
+                for item in value:
+                    _check_structure(item)
+        elif typename in _FLOATS:
+            check(math.isfinite(value), f"non-finite {name}")
+        elif typename not in _PRIMITIVES:
+            _check_structure(value)
+
+
+# --- helpers for the rules ---------------------------------------------------------------------
+
+def _enum_values(msg_type: type, prefix: str) -> frozenset[int]:
+    values = frozenset(v for k, v in vars(msg_type).items() if k.startswith(prefix) and isinstance(v, int))
+    assert values, f"{msg_type.__name__} has no constants {prefix}*"
+    return values
+
+
+def _enum(value: int, allowed: frozenset[int], field: str) -> None:
+    check(value in allowed, f"unknown {field}")
+
+
+def _unit_quaternion(q: Sequence[float], field: str) -> None:
+    check(abs(math.sqrt(sum(c * c for c in q)) - 1.0) <= QUATERNION_NORM_TOLERANCE,
+          f"{field} not a unit quaternion")
+
+
+def _within(value: float, low: float, high: float, field: str) -> None:
+    check(low <= value <= high, f"{field} out of range")
+
+
+def _norm_at_most(vector: Sequence[float], limit: float, field: str) -> None:
+    check(math.sqrt(sum(c * c for c in vector)) <= limit, f"{field} too large")
+
+
+# --- rules per type ----------------------------------------------------------------------------
+
+_SAFETY = _enum_values(msgs.wam_state_t, "SAFETY_")
+_HAND_MOTOR_MODES = _enum_values(msgs.hand_command_t, "MODE_")
+_SIM_OPS = _enum_values(msgs.sim_control_t, "OP_")
+_TARGET_MODES = _enum_values(msgs.servo_target_t, "TARGET_")
+_TARGET_HAND_MODES = _enum_values(msgs.servo_target_t, "HAND_")
+_ASSIST_MODES = _enum_values(msgs.assist_status_t, "MODE_")
+_ASSIST_HAND = _enum_values(msgs.assist_status_t, "HAND_")
+_ACTIONS = _enum_values(msgs.task_t, "ACTION_")
+_EVENTS = _enum_values(msgs.trial_event_t, "EVENT_")
+_HEARTBEAT_STATES = _enum_values(msgs.heartbeat_t, "STATE_")
+_MOTOR_MAX_RAD = (INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, SPREAD_MAX_RAD)
+
+
+def _wam_state(m: msgs.wam_state_t) -> None:
+    _enum(m.safety, _SAFETY, "safety")
+
+
+def _hand_state(m: msgs.hand_state_t) -> None:
+    tol = ANGLE_TOLERANCE_RAD
+    _within(m.spread, -tol, SPREAD_MAX_RAD + tol, "spread")
+    check(all(-tol <= a <= INNER_LINK_MAX_RAD + tol for a in m.inner), "inner out of range")
+    check(all(f >= 0.0 for f in m.pad_force), "negative pad_force")
+
+
+def _hand_command(m: msgs.hand_command_t) -> None:
+    for mode, value, high in zip(m.mode, m.value, _MOTOR_MAX_RAD):
+        _enum(mode, _HAND_MOTOR_MODES, "mode")
+        if mode == msgs.hand_command_t.MODE_POSITION:
+            _within(value, 0.0, high, "position value")
+        elif mode == msgs.hand_command_t.MODE_VELOCITY:
+            _within(value, -MAX_FINGER_SPEED_RAD_S, MAX_FINGER_SPEED_RAD_S, "velocity value")
+    check(all(0.0 <= e <= 1.0 for e in m.max_effort), "max_effort out of range")
+
+
+def _sim_object(m: msgs.sim_object_t) -> None:
+    check(bool(m.name), "empty name")
+    _unit_quaternion(m.orientation, "orientation")
+
+
+def _sim_truth(m: msgs.sim_truth_t) -> None:
+    for obj in m.objects:
+        _sim_object(obj)
+
+
+def _sim_control(m: msgs.sim_control_t) -> None:
+    _enum(m.op, _SIM_OPS, "op")
+    if m.op != msgs.sim_control_t.OP_RESET:
+        check(bool(m.name), "empty name")
+    if m.op == msgs.sim_control_t.OP_SPAWN:
+        check(bool(m.type), "empty type")
+    if m.op in (msgs.sim_control_t.OP_SPAWN, msgs.sim_control_t.OP_PLACE):
+        _unit_quaternion(m.orientation, "orientation")
+
+
+def _camera_rgbd(m: msgs.camera_rgbd_t) -> None:
+    check(m.width > 0 and m.height > 0, "empty image")
+    check(m.fx > 0 and m.fy > 0, "focal length not positive")
+    check(m.depth_scale > 0, "depth_scale not positive")
+    check(m.depth_size == 2 * m.width * m.height, "depth_size does not match width x height")
+    check(m.color_size == 3 * m.width * m.height, "color_size does not match width x height")
+    _unit_quaternion(m.orientation, "orientation")
+
+
+def _neural_bins(m: msgs.neural_bins_t) -> None:
+    check(m.num_channels > 0, "no channels")
+    check(m.bin_width_us > 0, "bin_width_us not positive")
+    check(m.counts_size == 2 * m.num_channels, "counts_size does not match num_channels")
+    check(int(np.frombuffer(m.counts, dtype="<i2").min()) >= 0, "negative counts")
+
+
+def _user_command(m: msgs.user_command_t) -> None:
+    _norm_at_most(m.velocity, MAX_USER_SPEED_M_S, "velocity")
+    _within(m.grasp_velocity, -1.0, 1.0, "grasp_velocity")
+
+
+def _detected_object(m: msgs.detected_object_t) -> None:
+    check(m.track_id >= 0, "negative track_id")
+    check(bool(m.type), "empty type")
+    _unit_quaternion(m.orientation, "orientation")
+    _within(m.score, 0.0, 1.0, "score")
+
+
+def _objects(m: msgs.objects_t) -> None:
+    for obj in m.objects:
+        _detected_object(obj)
+    check(len({o.track_id for o in m.objects}) == len(m.objects), "duplicate track_id")
+
+
+def _servo_target(m: msgs.servo_target_t) -> None:
+    _enum(m.translation_mode, _TARGET_MODES, "translation_mode")
+    _enum(m.rotation_mode, _TARGET_MODES, "rotation_mode")
+    _enum(m.hand_mode, _TARGET_HAND_MODES, "hand_mode")
+    pose = msgs.servo_target_t.TARGET_POSE
+    if m.rotation_mode == pose:
+        _unit_quaternion(m.orientation, "orientation")
+        check(m.max_angular_speed > 0, "max_angular_speed not positive")
+    if m.translation_mode == pose:
+        check(m.max_linear_speed > 0, "max_linear_speed not positive")
+    _norm_at_most(m.linear_velocity, MAX_USER_SPEED_M_S, "linear_velocity")
+    _norm_at_most(m.angular_velocity, MAX_ANGULAR_SPEED_RAD_S, "angular_velocity")
+    _within(m.hand_velocity, -1.0, 1.0, "hand_velocity")
+    _within(m.squeeze, 0.0, 1.0, "squeeze")
+    if m.hand_mode == msgs.servo_target_t.HAND_PRESET:
+        check(all(0.0 <= a <= high for a, high in zip(m.hand_preset, _MOTOR_MAX_RAD)),
+              "hand_preset out of range")
+
+
+def _assist_status(m: msgs.assist_status_t) -> None:
+    _enum(m.mode, _ASSIST_MODES, "mode")
+    _enum(m.hand_assist, _ASSIST_HAND, "hand_assist")
+    check(all(0.0 <= p <= 1.0 for p in m.goal_probability), "goal_probability out of range")
+    if m.num_goals:
+        check(abs(sum(m.goal_probability) - 1.0) <= 1e-6, "goal_probability does not sum to 1")
+    _within(m.alpha, 0.0, 1.0, "alpha")
+
+
+def _task(m: msgs.task_t) -> None:
+    _enum(m.action, _ACTIONS, "action")
+    check(m.lift_height >= 0, "negative lift_height")
+
+
+def _trial_event(m: msgs.trial_event_t) -> None:
+    _enum(m.event, _EVENTS, "event")
+    check(m.elapsed_s >= 0, "negative elapsed_s")
+
+
+def _heartbeat(m: msgs.heartbeat_t) -> None:
+    _enum(m.state, _HEARTBEAT_STATES, "state")
+    check(bool(m.name), "empty name")
+
+
+_RULES: dict[type, Callable] = {
+    msgs.wam_state_t: _wam_state,
+    msgs.hand_state_t: _hand_state,
+    msgs.hand_command_t: _hand_command,
+    msgs.sim_object_t: _sim_object,
+    msgs.sim_truth_t: _sim_truth,
+    msgs.sim_control_t: _sim_control,
+    msgs.camera_rgbd_t: _camera_rgbd,
+    msgs.neural_bins_t: _neural_bins,
+    msgs.user_command_t: _user_command,
+    msgs.detected_object_t: _detected_object,
+    msgs.objects_t: _objects,
+    msgs.servo_target_t: _servo_target,
+    msgs.assist_status_t: _assist_status,
+    msgs.task_t: _task,
+    msgs.trial_event_t: _trial_event,
+    msgs.heartbeat_t: _heartbeat,
+}
