@@ -1,0 +1,124 @@
+"""How a service states its contract, and the little it may ask of the runtime.
+
+A service is a class that declares, at its top, its parameters, the channels it reads (each with
+the method that handles it), the channels it writes and its periodic tasks::
+
+    class Servo(Service):
+        name = "servo"
+        Params = ServoParams
+        inputs = (Input("SERVO_TARGET", "on_target"), Input("WAM_STATE", "on_wam_state"))
+        outputs = ("WAM_COMMAND", "HAND_COMMAND")
+        periodic = (Periodic("step", hz=500),)
+
+        def on_target(self, msg, now): ...     # now: runtime-clock utime (int, us)
+        def step(self, now, dt): ...           # dt: s since the previous run
+
+The runtime (real time or lockstep) reads those declarations, decodes and validates messages before
+handlers see them, and passes time in. Services reach the outside only through ``self.ctx``:
+``publish``, a seeded ``rng``, a ``log``, ``metrics`` for the heartbeat and ``set_state``. They never
+import ``lcm`` or read the system clock.
+"""
+
+import logging
+from dataclasses import dataclass
+from typing import ClassVar, Protocol
+
+import numpy as np
+
+from ait.contract import channel as contract_channel
+
+
+@dataclass(frozen=True)
+class Input:
+    """A subscription: messages on ``channel`` go to the method named ``handler``."""
+
+    channel: str
+    handler: str
+    queue: int | None = None  # real-time subscription queue length; None: sized from the channel's rate
+
+
+@dataclass(frozen=True)
+class Periodic:
+    """A periodic task: the method named ``method`` runs at ``hz`` on absolute deadlines."""
+
+    method: str
+    hz: float
+
+    def __post_init__(self):
+        if not self.hz > 0:
+            raise ValueError(f"periodic task {self.method}: rate must be positive, got {self.hz}")
+
+    @property
+    def period_us(self) -> int:
+        """The period in whole microseconds; a rate whose period is not one is refused."""
+        exact = 1e6 / self.hz
+        period = round(exact)
+        if period < 1 or abs(period - exact) > 1e-3:
+            raise ValueError(
+                f"periodic task {self.method}: {self.hz} Hz is a period of {exact:.3f} us, not a whole "
+                f"number of microseconds; give the rate as 1e6 / period_us (e.g. 33 Hz bins of 30 ms: "
+                f"hz=1e6 / 30000)")
+        return period
+
+
+class Context(Protocol):
+    """What the runtime offers a running service."""
+
+    rng: np.random.Generator
+    log: logging.Logger
+    metrics: dict[str, float]
+
+    def publish(self, channel: str, msg) -> None: ...
+
+    def set_state(self, state: int, detail: str = "") -> None: ...
+
+
+@dataclass(frozen=True)
+class NoParams:
+    """For services without parameters."""
+
+
+class Service:
+    """Base of every service; see the module docstring for the declarations."""
+
+    name: ClassVar[str]
+    Params: ClassVar[type] = NoParams
+    inputs: ClassVar[tuple[Input, ...]] = ()
+    outputs: ClassVar[tuple[str, ...]] = ()
+    periodic: ClassVar[tuple[Periodic, ...]] = ()
+
+    def __init__(self, params, ctx: Context):
+        self.params = params
+        self.ctx = ctx
+
+    def start(self, now: int) -> None:
+        """Called once before the first message or task."""
+
+    def stop(self, now: int) -> None:
+        """Called once on shutdown; publishing here is still possible."""
+
+    @classmethod
+    def check_declarations(cls) -> None:
+        """Raises ValueError when a declaration names an unknown channel, method or rate."""
+        for item in cls.inputs:
+            _channel(cls, item.channel)
+            _method(cls, item.handler)
+        for name in cls.outputs:
+            _channel(cls, name)
+        for task in cls.periodic:
+            _method(cls, task.method)
+            task.period_us  # noqa: B018 - raises on a rate that is not a whole number of us
+        if not getattr(cls, "name", ""):
+            raise ValueError(f"{cls.__qualname__} declares no name")
+
+
+def _method(cls: type, name: str) -> None:
+    if not callable(getattr(cls, name, None)):
+        raise ValueError(f"{cls.__qualname__} declares {name!r}, which is not one of its methods")
+
+
+def _channel(cls: type, name: str) -> None:
+    try:
+        contract_channel(name)
+    except KeyError as exc:
+        raise ValueError(f"{cls.__qualname__}: {exc.args[0]}") from None

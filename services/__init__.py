@@ -1,0 +1,21 @@
+"""The rig's services, by the name that ``ait run``, the launcher and ``compose.yaml`` use.
+
+Installed as ``ait.services``; each service is a module or package here whose class derives from
+``ait.runtime.Service``.
+"""
+
+import importlib
+
+REGISTRY: dict[str, str] = {
+    "monitor": "ait.services.monitor:Monitor",
+}
+
+
+def load(name: str) -> type:
+    """The service class for a registered name, or for a ``module:Class`` path."""
+    path = REGISTRY.get(name, name)
+    if ":" not in path:
+        raise KeyError(f"unknown service {name!r}; known: {', '.join(sorted(REGISTRY))} "
+                       f"(or give module:Class)")
+    module, _, attr = path.partition(":")
+    return getattr(importlib.import_module(module), attr)
