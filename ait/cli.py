@@ -12,6 +12,7 @@ SUBCOMMANDS = (
     "ait.runtime.cli",      # ait run, ait lockstep, ait services
     "ait.launcher.cli",     # ait rig up | check
     "ait.tools.health",     # ait health
+    "ait.tools.record",     # ait record (lcm-logger)
     "ait.tools.logs",       # ait log
     "ait.tools.spy",        # ait spy
     "ait.tools.msggen",     # ait msgs

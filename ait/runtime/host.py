@@ -1,0 +1,189 @@
+"""Hosting one service, the same way under both runners.
+
+The host turns the bus's raw payloads into validated messages for the service's handlers, runs its
+periodic tasks and publishes its heartbeat, counting everything that goes wrong. A runner owns the
+transport and the clock: it calls :meth:`ServiceHost.deliver` for every payload on a subscribed
+channel and fires the :attr:`ServiceHost.timers` on their deadlines.
+"""
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ait import msgs
+from ait.contract import channel as contract_channel
+from ait.runtime.service import Input, Service
+from ait.runtime.stats import RejectCounts, TaskStats, ThrottledLog
+from ait.validation import InvalidMessage, validate
+
+HEARTBEAT_CHANNEL = "HEARTBEAT"
+HEARTBEAT_PERIOD_US = 1_000_000
+MIN_QUEUE = 30
+QUEUE_SECONDS = 0.5
+
+
+@dataclass(frozen=True)
+class Timer:
+    """Something a runner fires every ``period_us``: ``fire(now, dt_s, lateness_s)``; the runner
+    adds the deadlines it had to skip to ``stats.overruns``."""
+
+    name: str
+    period_us: int
+    fire: Callable[[int, float, float], None]
+    stats: TaskStats
+
+
+@dataclass(frozen=True)
+class Subscription:
+    channel: str
+    queue: int
+
+
+class ServiceContext:
+    """The service's view of its host (``self.ctx``): publish, randomness, log, heartbeat figures."""
+
+    def __init__(self, host: "ServiceHost", rng: np.random.Generator, log: logging.Logger):
+        self._host = host
+        self.rng = rng
+        self.log = log
+        self.metrics: dict[str, float] = {}
+
+    def publish(self, channel: str, msg) -> None:
+        self._host.publish(channel, msg)
+
+    def set_state(self, state: int, detail: str = "") -> None:
+        self._host.state, self._host.detail = state, detail
+
+
+class ServiceHost:
+    def __init__(self, service_cls: type[Service], params, *, publish_bytes: Callable[[str, bytes], None],
+                 rng: np.random.Generator, pid: int, measure_wall_time: bool):
+        service_cls.check_declarations()
+        self.name = service_cls.name
+        self.log = logging.getLogger(f"ait.{self.name}")
+        self._publish_bytes = publish_bytes
+        self._pid = pid
+        self._measure = measure_wall_time
+        self._outputs = frozenset(service_cls.outputs)
+        self._inputs = {i.channel: (contract_channel(i.channel).type, i.handler) for i in service_cls.inputs}
+        self._throttled = ThrottledLog(self.log)
+        self.state, self.detail = msgs.heartbeat_t.STATE_STARTING, ""
+        self.received = self.published = self.handler_errors = 0
+        self._errors_at_last_heartbeat = 0
+        self.rejects = RejectCounts()
+        self.ctx = ServiceContext(self, rng, self.log)
+        self.service = service_cls(params, self.ctx)
+        self._handlers = {ch: (t, getattr(self.service, h)) for ch, (t, h) in self._inputs.items()}
+        self.task_stats = [TaskStats(p.method, p.hz) for p in service_cls.periodic]
+        self.timers = [
+            *(Timer(p.method, p.period_us, self._task_runner(getattr(self.service, p.method), stats), stats)
+              for p, stats in zip(service_cls.periodic, self.task_stats)),
+            Timer(HEARTBEAT_CHANNEL, HEARTBEAT_PERIOD_US, lambda now, dt, lateness: self.heartbeat(now),
+                  TaskStats(HEARTBEAT_CHANNEL, 1e6 / HEARTBEAT_PERIOD_US)),
+        ]
+        self.subscriptions = [Subscription(i.channel, _queue_length(i)) for i in service_cls.inputs]
+        self._started_us = self._last_heartbeat_us = None
+
+    # --- called by runners -----------------------------------------------------------------
+
+    def start(self, now: int) -> None:
+        self._started_us = self._last_heartbeat_us = now
+        self._guarded(("start",), now, self.service.start, now)
+        if self.state == msgs.heartbeat_t.STATE_STARTING:
+            self.state = msgs.heartbeat_t.STATE_RUNNING
+
+    def stop(self, now: int) -> None:
+        self.state, self.detail = msgs.heartbeat_t.STATE_STOPPING, ""
+        self._guarded(("stop",), now, self.service.stop, now)
+        self.heartbeat(now)
+
+    def deliver(self, channel: str, data: bytes, now: int) -> None:
+        """Decode, validate and hand one payload to its handler; a bad one is dropped and counted."""
+        self.received += 1
+        msg_type, handler = self._handlers[channel]
+        if data[:8] != msg_type._get_packed_fingerprint():
+            return self._reject(channel, "wrong fingerprint", now)
+        try:
+            msg = msg_type.decode(data)
+        except Exception:
+            return self._reject(channel, "truncated or malformed", now)
+        try:
+            validate(msg)
+        except InvalidMessage as exc:
+            return self._reject(channel, exc.reason, now)
+        self._guarded(("handler", channel), now, handler, msg, now)
+
+    def heartbeat(self, now: int) -> None:
+        interval_s = (now - self._last_heartbeat_us) / 1e6
+        self._last_heartbeat_us = now
+        hb = msgs.heartbeat_t()
+        hb.utime = now
+        hb.name = self.name
+        hb.pid = self._pid
+        hb.state, hb.detail = self._reported_state()
+        hb.uptime_s = (now - self._started_us) / 1e6
+        hb.tasks = [stats.report(interval_s) for stats in self.task_stats]
+        hb.num_tasks = len(hb.tasks)
+        hb.messages_received = self.received
+        hb.messages_published = self.published
+        hb.handler_errors = self.handler_errors
+        hb.rejects = self.rejects.report()
+        hb.num_rejects = len(hb.rejects)
+        hb.metric_names = list(self.ctx.metrics)
+        hb.metric_values = [float(v) for v in self.ctx.metrics.values()]
+        hb.num_metrics = len(hb.metric_names)
+        self._send(HEARTBEAT_CHANNEL, hb)
+
+    # --- used by the service through its context ---------------------------------------------
+
+    def publish(self, channel: str, msg) -> None:
+        if channel not in self._outputs:
+            raise ValueError(f"{self.name} publishes on {channel!r}, which it does not declare in outputs")
+        expected = contract_channel(channel).type
+        if type(msg) is not expected:
+            raise TypeError(f"{channel} carries {expected.__name__}, not {type(msg).__name__}")
+        validate(msg)
+        self._send(channel, msg)
+
+    # --- internals ------------------------------------------------------------------------------
+
+    def _send(self, channel: str, msg) -> None:
+        self._publish_bytes(channel, msg.encode())
+        self.published += 1
+
+    def _task_runner(self, method: Callable, stats: TaskStats) -> Callable[[int, float, float], None]:
+        def run(now: int, dt: float, lateness_s: float) -> None:
+            started = time.perf_counter() if self._measure else 0.0
+            self._guarded(("task", stats.name), now, method, now, dt)
+            stats.record(lateness_s, time.perf_counter() - started if self._measure else None)
+        return run
+
+    def _guarded(self, key: tuple, now: int, fn: Callable, *args) -> None:
+        """Runs service code; an exception is counted and logged, and the service goes on."""
+        try:
+            fn(*args)
+        except Exception as exc:
+            self.handler_errors += 1
+            self._throttled.warning(key, now, f"{self.name}: {' '.join(key)} raised {exc!r}", exc_info=True)
+
+    def _reject(self, channel: str, reason: str, now: int) -> None:
+        self.rejects[channel, reason] += 1
+        self._throttled.warning(("reject", channel, reason), now,
+                                f"{self.name}: dropped a message on {channel}: {reason}")
+
+    def _reported_state(self) -> tuple[int, str]:
+        new_errors = self.handler_errors - self._errors_at_last_heartbeat
+        self._errors_at_last_heartbeat = self.handler_errors
+        if self.state == msgs.heartbeat_t.STATE_RUNNING and new_errors:
+            return msgs.heartbeat_t.STATE_DEGRADED, f"{new_errors} handler errors since the last heartbeat"
+        return self.state, self.detail
+
+
+def _queue_length(item: Input) -> int:
+    if item.queue is not None:
+        return item.queue
+    rate = contract_channel(item.channel).rate_hz or 0.0
+    return max(MIN_QUEUE, int(rate * QUEUE_SECONDS))

@@ -1,0 +1,108 @@
+"""The real-time runner: one service in its own process, on the LCM bus, on the wall clock.
+
+Periodic tasks run on absolute deadlines (start + k * period), so lateness never accumulates; a
+run that starts late is measured, and deadlines that passed entirely while a run was going are
+skipped and counted as overruns rather than fired in a burst. Messages are handled between
+deadlines, on the same thread, so a service never sees two calls at once. SIGINT and SIGTERM stop
+the loop at the next wake-up; the service's ``stop`` runs and a last heartbeat says STOPPING.
+"""
+
+import ctypes
+import heapq
+import os
+import select
+import signal
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ait.runtime.host import ServiceHost, Timer
+from ait.runtime.service import Service
+from ait.runtime.transport import open_lcm
+
+_PR_SET_TIMERSLACK = 29
+_TIMER_SLACK_NS = 1_000
+# Linux lets select() wake up to 0.1 % of its timeout late (1 ms for a 1 s wait): waiting in short
+# slices keeps every deadline within a few microseconds of its time.
+_MAX_WAIT_S = 0.005
+
+
+def wall_utime() -> int:
+    return time.time_ns() // 1000
+
+
+@dataclass(order=True)
+class _Due:
+    deadline_ns: int  # time.monotonic_ns() scale
+    order: int
+    timer: Timer
+    last_start_ns: int | None = None
+
+
+def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
+                 seed: int | None = None) -> int:
+    """Runs the service until SIGINT or SIGTERM; returns the process exit code."""
+    lc = open_lcm(url)
+    host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=np.random.default_rng(seed),
+                       pid=os.getpid(), measure_wall_time=True)
+    for sub in host.subscriptions:
+        lc.subscribe(sub.channel, lambda channel, data: host.deliver(channel, data, wall_utime())
+                     ).set_queue_capacity(sub.queue)
+    stop = _StopOnSignal()
+    _tighten_timer_slack()
+    host.start(wall_utime())
+    start = time.monotonic_ns()
+    queue = [_Due(start, order, timer) for order, timer in enumerate(host.timers)]
+    heapq.heapify(queue)
+    bus_fd = lc.fileno()
+    while not stop.requested:
+        due = queue[0]
+        wait_s = (due.deadline_ns - time.monotonic_ns()) / 1e9
+        if wait_s > 0:
+            ready, _, _ = select.select([bus_fd, stop.fd], [], [], min(wait_s, _MAX_WAIT_S))
+            if bus_fd in ready:
+                lc.handle_timeout(0)
+            continue
+        _fire(due)
+        heapq.heapreplace(queue, due)
+    host.stop(wall_utime())
+    return 0
+
+
+def _fire(due: _Due) -> None:
+    started = time.monotonic_ns()
+    period_ns = due.timer.period_us * 1000
+    dt_s = (started - due.last_start_ns) / 1e9 if due.last_start_ns is not None else period_ns / 1e9
+    due.timer.fire(wall_utime(), dt_s, (started - due.deadline_ns) / 1e9)
+    due.last_start_ns = started
+    due.deadline_ns += period_ns
+    missed = (time.monotonic_ns() - due.deadline_ns) // period_ns
+    if missed > 0:
+        due.deadline_ns += missed * period_ns
+        due.timer.stats.overruns += missed
+
+
+class _StopOnSignal:
+    """Turns SIGINT / SIGTERM into a flag, and wakes the select() through a pipe."""
+
+    def __init__(self):
+        self.requested = False
+        self.fd, write_fd = os.pipe()
+        os.set_blocking(write_fd, False)
+        signal.set_wakeup_fd(write_fd)
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._request)
+
+    def _request(self, signum, frame) -> None:
+        self.requested = True
+
+
+def _tighten_timer_slack() -> None:
+    """Linux delays timer wake-ups by up to 50 us by default; a 500 Hz loop wants them on time."""
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None).prctl(_PR_SET_TIMERSLACK, _TIMER_SLACK_NS, 0, 0, 0)
+        except (OSError, AttributeError):
+            pass

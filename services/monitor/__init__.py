@@ -1,0 +1,3 @@
+from ait.services.monitor.service import Monitor
+
+__all__ = ["Monitor"]

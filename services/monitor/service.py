@@ -1,0 +1,54 @@
+"""The monitor: watches every service's HEARTBEAT and says when the rig is not whole.
+
+It logs each change (a service appears, falls silent, degrades, recovers) once, and reports the
+rig's state in its own heartbeat: DEGRADED with the list of problems, so one healthcheck on the
+monitor covers the rig.
+"""
+
+from dataclasses import dataclass
+
+from ait import msgs
+from ait.runtime import Input, Periodic, Service, param
+from ait.services.monitor.health import Beat, problems
+
+
+@dataclass(frozen=True)
+class MonitorParams:
+    silence_timeout_s: float = param(3.0, "a service not heard from for this long is reported silent")
+    expected: tuple[str, ...] = param((), "services that must be present; missing ones are problems")
+
+
+class Monitor(Service):
+    """Watches the heartbeats of the rig's services and reports the rig's health."""
+
+    name = "monitor"
+    Params = MonitorParams
+    inputs = (Input("HEARTBEAT", "on_heartbeat"),)
+    periodic = (Periodic("check", hz=1.0),)
+
+    def __init__(self, params: MonitorParams, ctx):
+        super().__init__(params, ctx)
+        self.beats: dict[str, Beat] = {}
+        self.reported: dict[str, str] = {}
+
+    def on_heartbeat(self, msg: msgs.heartbeat_t, now: int) -> None:
+        if msg.name == self.name:
+            return
+        if msg.name not in self.beats:
+            self.ctx.log.info("monitor: %s is up (pid %d)", msg.name, msg.pid)
+        self.beats[msg.name] = Beat(now, msg.state, msg.detail)
+
+    def check(self, now: int, dt: float) -> None:
+        found = problems(self.beats, now, self.params.silence_timeout_s)
+        found.update({name: "never heard from" for name in self.params.expected if name not in self.beats})
+        for name in sorted(found.keys() | self.reported.keys()):
+            if found.get(name) != self.reported.get(name):
+                self.ctx.log.warning("monitor: %s %s", name, found.get(name, "is fine again"))
+        self.reported = found
+        self.ctx.metrics["services"] = len(self.beats)
+        self.ctx.metrics["problems"] = len(found)
+        if found:
+            detail = "; ".join(f"{name} {what}" for name, what in found.items())
+            self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, detail)
+        else:
+            self.ctx.set_state(msgs.heartbeat_t.STATE_RUNNING)
