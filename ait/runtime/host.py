@@ -108,7 +108,12 @@ class ServiceHost:
             return self._reject(channel, "wrong fingerprint", now)
         try:
             msg = msg_type.decode(data)
+            # the generated decoders accept a payload cut inside its last string: only a payload
+            # that is exactly the encoding of what it decodes to is whole
+            well_formed = msg.encode() == data
         except Exception:
+            well_formed = False
+        if not well_formed:
             return self._reject(channel, "truncated or malformed", now)
         try:
             validate(msg)

@@ -1,0 +1,118 @@
+"""Each type's validation: a well-formed message passes, each kind of bad one fails for its reason."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ait import msgs
+from ait.validation import InvalidMessage, validate
+from tests.messages.test_bindings import TYPES
+
+IDENTITY = (0.0, 0.0, 0.0, 1.0)
+
+
+def valid(msg_type):
+    """The simplest well-formed message of a type: defaults, identity quaternions, sizes that match."""
+    msg = msg_type()
+    if "orientation" in msg.__slots__:
+        msg.orientation = IDENTITY
+    if msg_type is msgs.camera_rgbd_t:
+        msg.width, msg.height, msg.fx, msg.fy, msg.depth_scale = 4, 3, 500.0, 500.0, 0.001
+        msg.depth = bytes(2 * 12)
+        msg.color = bytes(3 * 12)
+        msg.depth_size, msg.color_size = len(msg.depth), len(msg.color)
+    if msg_type is msgs.neural_bins_t:
+        msg.num_channels, msg.bin_width_us = 3, 30000
+        msg.counts = np.array([0, 2, 5], dtype="<i2").tobytes()
+        msg.counts_size = len(msg.counts)
+    if msg_type in (msgs.sim_object_t, msgs.heartbeat_t):
+        msg.name = "x"
+    if msg_type in (msgs.sim_object_t, msgs.detected_object_t):
+        msg.type = "arat_cube_5cm"
+    return msg
+
+
+def _with(msg_type, **fields):
+    msg = valid(msg_type)
+    for name, value in fields.items():
+        setattr(msg, name, value)
+    return msg
+
+
+def _objects(*track_ids):
+    objects = [_with(msgs.detected_object_t, track_id=i) for i in track_ids]
+    return _with(msgs.objects_t, num_objects=len(objects), objects=objects)
+
+
+@pytest.mark.parametrize("msg_type", TYPES, ids=lambda t: t.__name__)
+def test_a_well_formed_message_passes(msg_type):
+    validate(valid(msg_type))
+    validate(msg_type.decode(valid(msg_type).encode()))
+
+
+BAD = [
+    (_with(msgs.wam_state_t, position=(0, 0, math.nan, 0, 0, 0, 0)), "non-finite position"),
+    (_with(msgs.wam_state_t, safety=9), "unknown safety"),
+    (_with(msgs.wam_command_t, torque=(0, 0, 0, math.inf, 0, 0, 0)), "non-finite torque"),
+    (_with(msgs.wam_ft_t, force=(math.nan, 0, 0)), "non-finite force"),
+    (_with(msgs.hand_state_t, pad_force=(0, -1, 0, 0)), "negative pad_force"),
+    (_with(msgs.hand_state_t, spread=4.0), "spread out of range"),
+    (_with(msgs.hand_command_t, mode=(2, 0, 0, 0), value=(3.0, 0, 0, 0)), "position value out of range"),
+    (_with(msgs.hand_command_t, mode=(1, 0, 0, 0), value=(-50.0, 0, 0, 0)), "velocity value out of range"),
+    (_with(msgs.hand_command_t, mode=(7, 0, 0, 0)), "unknown mode"),
+    (_with(msgs.hand_command_t, max_effort=(0, 0, 1.5, 0)), "max_effort out of range"),
+    (_with(msgs.sim_object_t, orientation=(0, 0, 0, 2)), "orientation not a unit quaternion"),
+    (_with(msgs.sim_object_t, name=""), "empty name"),
+    (_with(msgs.sim_truth_t, num_objects=1, objects=[_with(msgs.sim_object_t, position=(0, math.nan, 0))]),
+     "non-finite position"),
+    (_with(msgs.sim_control_t, op=9), "unknown op"),
+    (_with(msgs.sim_control_t, op=msgs.sim_control_t.OP_SPAWN, name="a", type=""), "empty type"),
+    (_with(msgs.sim_control_t, op=msgs.sim_control_t.OP_PLACE, name="a", orientation=(0, 0, 0, 0)),
+     "orientation not a unit quaternion"),
+    (_with(msgs.sim_control_t, op=msgs.sim_control_t.OP_REMOVE), "empty name"),
+    (_with(msgs.camera_rgbd_t, depth_size=10, depth=bytes(10)), "depth_size does not match width x height"),
+    (_with(msgs.camera_rgbd_t, fx=math.nan), "non-finite fx"),
+    (_with(msgs.camera_rgbd_t, fy=0.0), "focal length not positive"),
+    (_with(msgs.camera_rgbd_t, width=0), "empty image"),
+    (_with(msgs.neural_bins_t, counts=np.array([0, -1, 5], dtype="<i2").tobytes()), "negative counts"),
+    (_with(msgs.neural_bins_t, counts_size=4, counts=bytes(4)), "counts_size does not match num_channels"),
+    (_with(msgs.neural_bins_t, bin_width_us=0), "bin_width_us not positive"),
+    (_with(msgs.user_command_t, velocity=(3.0, 0, 0)), "velocity too large"),
+    (_with(msgs.user_command_t, grasp_velocity=1.5), "grasp_velocity out of range"),
+    (_with(msgs.detected_object_t, score=1.2), "score out of range"),
+    (_with(msgs.detected_object_t, track_id=-1), "negative track_id"),
+    (_objects(3, 3), "duplicate track_id"),
+    (_with(msgs.servo_target_t, rotation_mode=2, orientation=(0, 0, 0, 0)), "orientation not a unit quaternion"),
+    (_with(msgs.servo_target_t, translation_mode=2, max_linear_speed=0.0), "max_linear_speed not positive"),
+    (_with(msgs.servo_target_t, translation_mode=5), "unknown translation_mode"),
+    (_with(msgs.servo_target_t, linear_velocity=(0, 0, 5.0)), "linear_velocity too large"),
+    (_with(msgs.servo_target_t, hand_mode=2, hand_preset=(0, 0, 0, 4.0)), "hand_preset out of range"),
+    (_with(msgs.servo_target_t, squeeze=-0.1), "squeeze out of range"),
+    (_with(msgs.assist_status_t, alpha=1.1), "alpha out of range"),
+    (_with(msgs.assist_status_t, num_goals=2, goal_track_id=[1, 2], goal_probability=[0.5, 0.6]),
+     "goal_probability does not sum to 1"),
+    (_with(msgs.assist_status_t, mode=3), "unknown mode"),
+    (_with(msgs.task_t, action=42), "unknown action"),
+    (_with(msgs.task_t, lift_height=-0.1), "negative lift_height"),
+    (_with(msgs.trial_event_t, event=99), "unknown event"),
+    (_with(msgs.heartbeat_t, state=8), "unknown state"),
+    (_with(msgs.heartbeat_t, num_metrics=1, metric_names=["x_ms"], metric_values=[math.nan]),
+     "non-finite metric_values"),
+]
+
+
+@pytest.mark.parametrize("msg, reason", BAD, ids=[reason for _, reason in BAD])
+def test_a_bad_message_is_refused_with_its_reason(msg, reason):
+    with pytest.raises(InvalidMessage) as refused:
+        validate(msg)
+    assert refused.value.reason == reason
+    # the same holds for what arrives over the wire
+    with pytest.raises(InvalidMessage, match=reason):
+        validate(type(msg).decode(msg.encode()))
+
+
+def test_sizes_that_do_not_match_their_arrays_are_refused_before_encoding():
+    bad = _with(msgs.assist_status_t, num_goals=2, goal_track_id=[1], goal_probability=[0.5, 0.5])
+    with pytest.raises(InvalidMessage, match="length of goal_track_id"):
+        validate(bad)

@@ -1,0 +1,49 @@
+"""Services in separate processes on a real udpm bus (ttl=0)."""
+
+import pytest
+
+from ait import msgs
+from tests.fixtures.bus import Heartbeats, metric, private_url, start_service, stop
+
+pytestmark = pytest.mark.network
+
+PINGER, PONGER, LISTENER = (f"tests.fixtures.services:{name}" for name in ("Pinger", "Ponger", "Listener"))
+
+
+def test_two_processes_exchange_messages_and_a_third_joins_late():
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    pinger, ponger = start_service(PINGER, url), start_service(PONGER, url)
+    listener = None
+    try:
+        assert heartbeats.wait_for(lambda hb: metric(hb.get("pinger"), "answers") >= 10, timeout_s=15), \
+            "the pinger got no answers from the ponger"
+        answered = metric(heartbeats.latest["pinger"], "answers")
+        assert 0 < metric(heartbeats.latest["pinger"], "round_trip_s") < 0.05
+
+        listener = start_service(LISTENER, url)
+        assert heartbeats.wait_for(lambda hb: metric(hb.get("listener"), "targets") >= 10, timeout_s=15), \
+            "the late listener heard nothing"
+        late = heartbeats.latest["listener"]
+        assert metric(late, "commands") >= 10
+        assert metric(heartbeats.latest["pinger"], "answers") > answered  # the pair kept going
+        assert late.state == msgs.heartbeat_t.STATE_RUNNING and late.pid == listener.pid
+    finally:
+        codes = [stop(p) for p in (pinger, ponger, listener) if p is not None]
+    assert codes == [0] * len(codes), "a service did not stop cleanly on SIGTERM"
+
+
+def test_a_stopping_service_says_so_in_its_last_heartbeat():
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    ponger = start_service(PONGER, url)
+    assert heartbeats.wait_for(lambda hb: "ponger" in hb, timeout_s=15)
+    assert stop(ponger) == 0
+    assert heartbeats.wait_for(lambda hb: hb["ponger"].state == msgs.heartbeat_t.STATE_STOPPING, timeout_s=3)
+
+
+def test_a_bad_parameter_is_refused_before_the_service_starts():
+    process = start_service("monitor", private_url(), "--set", "silence_timeout_s=soon")
+    output, _ = process.communicate(timeout=15)
+    assert process.returncode == 2
+    assert "parameter 'silence_timeout_s': expected a number, got 'soon'" in output
