@@ -7,8 +7,10 @@ enum ranges, unit quaternions, value ranges and byte-array sizes. Reasons are sh
 values, so that they can be counted per reason.
 """
 
+import functools
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -51,22 +53,44 @@ _FLOATS = frozenset({"double", "float"})
 _PRIMITIVES = frozenset({"int8_t", "int16_t", "int32_t", "int64_t", "boolean", "byte", "string"}) | _FLOATS
 
 
+@dataclass(frozen=True)
+class _Structure:
+    """What the structural check looks at in one type, worked out once per type."""
+
+    sized: tuple[tuple[str, str], ...]  # (array, its size field)
+    floats: tuple[str, ...]
+    float_arrays: tuple[str, ...]
+    nested: tuple[str, ...]
+    nested_arrays: tuple[str, ...]
+
+
+@functools.cache
+def _structure(msg_type: type) -> _Structure:
+    sized, floats, float_arrays, nested, nested_arrays = [], [], [], [], []
+    for name, typename, dims in zip(msg_type.__slots__, msg_type.__typenames__, msg_type.__dimensions__):
+        is_float, is_struct = typename in _FLOATS, typename not in _PRIMITIVES
+        if dims is None:
+            (floats if is_float else nested if is_struct else []).append(name)
+            continue
+        if isinstance(dims[0], str):
+            sized.append((name, dims[0]))
+        (float_arrays if is_float else nested_arrays if is_struct else []).append(name)
+    return _Structure(tuple(sized), tuple(floats), tuple(float_arrays), tuple(nested), tuple(nested_arrays))
+
+
 def _check_structure(msg) -> None:
-    for name, typename, dims in zip(msg.__slots__, msg.__typenames__, msg.__dimensions__):
-        value = getattr(msg, name)
-        if dims is not None:
-            size = dims[0]
-            if isinstance(size, str):
-                check(len(value) == getattr(msg, size), f"length of {name}")
-            if typename in _FLOATS:
-                check(all(map(math.isfinite, value)), f"non-finite {name}")
-            elif typename not in _PRIMITIVES:
-                for item in value:
-                    _check_structure(item)
-        elif typename in _FLOATS:
-            check(math.isfinite(value), f"non-finite {name}")
-        elif typename not in _PRIMITIVES:
-            _check_structure(value)
+    plan = _structure(type(msg))
+    for name, size in plan.sized:
+        check(len(getattr(msg, name)) == getattr(msg, size), f"length of {name}")
+    for name in plan.floats:
+        check(math.isfinite(getattr(msg, name)), f"non-finite {name}")
+    for name in plan.float_arrays:
+        check(all(map(math.isfinite, getattr(msg, name))), f"non-finite {name}")
+    for name in plan.nested:
+        _check_structure(getattr(msg, name))
+    for name in plan.nested_arrays:
+        for item in getattr(msg, name):
+            _check_structure(item)
 
 
 # --- helpers for the rules ---------------------------------------------------------------------
@@ -82,8 +106,7 @@ def _enum(value: int, allowed: frozenset[int], field: str) -> None:
 
 
 def _unit_quaternion(q: Sequence[float], field: str) -> None:
-    check(abs(math.sqrt(sum(c * c for c in q)) - 1.0) <= QUATERNION_NORM_TOLERANCE,
-          f"{field} not a unit quaternion")
+    check(abs(math.hypot(*q) - 1.0) <= QUATERNION_NORM_TOLERANCE, f"{field} not a unit quaternion")
 
 
 def _within(value: float, low: float, high: float, field: str) -> None:
@@ -91,7 +114,7 @@ def _within(value: float, low: float, high: float, field: str) -> None:
 
 
 def _norm_at_most(vector: Sequence[float], limit: float, field: str) -> None:
-    check(math.sqrt(sum(c * c for c in vector)) <= limit, f"{field} too large")
+    check(math.hypot(*vector) <= limit, f"{field} too large")
 
 
 # --- rules per type ----------------------------------------------------------------------------

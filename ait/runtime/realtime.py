@@ -63,7 +63,7 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
         if wait_s > 0:
             ready, _, _ = select.select([bus_fd, stop.fd], [], [], min(wait_s, _MAX_WAIT_S))
             if bus_fd in ready:
-                lc.handle_timeout(0)
+                lc.handle()  # a message is waiting: this does not block
             continue
         _fire(due)
         heapq.heapreplace(queue, due)

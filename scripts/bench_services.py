@@ -1,0 +1,86 @@
+"""Services that the runtime benchmarks run with ``ait run bench_services:NAME`` (PYTHONPATH=scripts)."""
+
+import numpy as np
+
+from ait import msgs
+from ait.runtime import Input, Periodic, Service
+
+TRIPS = 5000
+
+
+def _command(now: int) -> msgs.user_command_t:
+    cmd = msgs.user_command_t()
+    cmd.utime = now
+    cmd.source = "bench"
+    return cmd
+
+
+class Echo(Service):
+    """Answers every USER_COMMAND with a SERVO_TARGET whose cause is the command's utime."""
+
+    name = "bench_echo"
+    inputs = (Input("USER_COMMAND", "on_command"),)
+    outputs = ("SERVO_TARGET",)
+
+    def on_command(self, msg, now):
+        target = msgs.servo_target_t()
+        target.utime = now
+        target.cause_utime = msg.utime
+        self.ctx.publish("SERVO_TARGET", target)
+
+
+class RoundTrips(Service):
+    """Sends the next command as soon as the previous one is answered, TRIPS times, and reports the
+    round-trip percentiles (runtime-clock microseconds) in its heartbeat metrics."""
+
+    name = "bench_round_trips"
+    inputs = (Input("SERVO_TARGET", "on_answer"),)
+    outputs = ("USER_COMMAND",)
+    periodic = (Periodic("kick", hz=10.0),)
+
+    def __init__(self, params, ctx):
+        super().__init__(params, ctx)
+        self.trips_us: list[int] = []
+        self.sent_at: int | None = None
+
+    def kick(self, now, dt):
+        """Starts the chain, and restarts it if a message was lost."""
+        if len(self.trips_us) < TRIPS and (self.sent_at is None or now - self.sent_at > 100_000):
+            self._send(now)
+
+    def on_answer(self, msg, now):
+        if msg.cause_utime != self.sent_at:
+            return
+        self.trips_us.append(now - msg.cause_utime)
+        if len(self.trips_us) < TRIPS:
+            self._send(now)
+        else:
+            p50, p99 = np.percentile(self.trips_us, [50, 99])
+            self.ctx.metrics.update(trips=len(self.trips_us), p50_us=p50, p99_us=p99, max_us=max(self.trips_us))
+
+    def _send(self, now):
+        self.sent_at = now
+        self.ctx.publish("USER_COMMAND", _command(now))
+
+
+class Tick(Service):
+    """A 500 Hz task that does nothing: what is left is the runtime's own timing."""
+
+    name = "bench_tick"
+    periodic = (Periodic("tick", hz=500.0),)
+
+    def tick(self, now, dt):
+        pass
+
+
+class EmptySchedule(Service):
+    """500 Hz and 30 ms (33 Hz) tasks that do nothing, for the lockstep speed."""
+
+    name = "bench_schedule"
+    periodic = (Periodic("servo", hz=500.0), Periodic("bins", hz=1e6 / 30000))
+
+    def servo(self, now, dt):
+        pass
+
+    def bins(self, now, dt):
+        pass
