@@ -7,6 +7,7 @@ import lcm
 import pytest
 
 from ait import msgs
+from ait.cli import main
 from ait.tools import logs
 from ait.tools.lcm_install import native_binary
 
@@ -68,23 +69,23 @@ def test_decode_counts_payloads_that_fail(tmp_path):
     assert logs.summarize(path, decode=True).channels["WAM_STATE"].decode_failures == 1
 
 
-def test_cli_prints_channels_and_span(known_log, capsys, run_subcommand):
-    assert run_subcommand(logs, "log", str(known_log), "--decode") == 0
+def test_cli_prints_channels_and_span(known_log, capsys):
+    assert main(["log", str(known_log), "--decode"]) == 0
     out = capsys.readouterr().out
     assert "WAM_STATE" in out and "HAND_STATE" in out and "0.100 s" in out
 
 
 @pytest.mark.parametrize("make_path", [lambda tmp: tmp / "missing.lcmlog", lambda tmp: tmp],
                          ids=["missing", "directory"])
-def test_cli_fails_clearly_on_unreadable_file(tmp_path, make_path, capsys, run_subcommand):
-    assert run_subcommand(logs, "log", str(make_path(tmp_path))) == 1
+def test_cli_fails_clearly_on_unreadable_file(tmp_path, make_path, capsys):
+    assert main(["log", str(make_path(tmp_path))]) == 1
     assert "cannot read" in capsys.readouterr().err
 
 
-def test_cli_rejects_a_file_that_is_not_a_log(tmp_path, capsys, run_subcommand):
+def test_cli_rejects_a_file_that_is_not_a_log(tmp_path, capsys):
     path = tmp_path / "notes.lcmlog"
     path.write_text("not a log\n" * 10)
-    assert run_subcommand(logs, "log", str(path)) == 1
+    assert main(["log", str(path)]) == 1
     assert "not an LCM log" in capsys.readouterr().err
 
 

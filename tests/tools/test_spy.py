@@ -5,6 +5,7 @@ import zipfile
 import pytest
 
 from ait import msgs
+from ait.cli import main
 from ait.tools import spy
 from ait.tools.lcm_install import java_dir
 from ait.tools.msggen import message_files
@@ -66,16 +67,15 @@ def test_missing_jdk_names_the_debian_package(tmp_path, monkeypatch):
         spy.build_jar(tmp_path / "java")
 
 
-def test_build_only_prints_the_jar(jar, cache_dir, monkeypatch, capsys, run_subcommand):
+def test_build_only_prints_the_jar(jar, cache_dir, monkeypatch, capsys):
     monkeypatch.setattr(spy, "CACHE_DIR", cache_dir)
-    assert run_subcommand(spy, "spy", "--build-only") == 0
+    assert main(["spy", "--build-only"]) == 0
     assert capsys.readouterr().out.strip() == str(jar)
 
 
-def test_without_display_builds_and_says_why_it_cannot_start(jar, cache_dir, monkeypatch, capsys,
-                                                             run_subcommand):
+def test_without_display_builds_and_says_why_it_cannot_start(jar, cache_dir, monkeypatch, capsys):
     monkeypatch.setattr(spy, "CACHE_DIR", cache_dir)
     monkeypatch.delenv("DISPLAY", raising=False)
-    assert run_subcommand(spy, "spy") == 1
+    assert main(["spy"]) == 1
     error = capsys.readouterr().err
     assert "no DISPLAY" in error and str(jar) in error

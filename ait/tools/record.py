@@ -1,0 +1,31 @@
+"""``ait record``: every channel of the rig into a timestamped ``.lcmlog``, by the real lcm-logger.
+
+The process becomes the native lcm-logger (``exec``), so the SIGTERM that stops a container or the
+launcher reaches the logger itself, which then closes its file; the wheel's ``lcm-logger`` script,
+a Python wrapper, would not pass it on.
+"""
+
+import os
+import time
+from pathlib import Path
+
+from ait.runtime.transport import bus_url
+from ait.tools.lcm_install import native_binary
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser("record", help="log every channel to DIR/rig-YYYYmmdd-HHMMSS.lcmlog "
+                                                  "with lcm-logger")
+    parser.add_argument("--dir", type=Path, default=Path("logs"),
+                        help="folder of the logs, created if missing (default: logs)")
+    parser.add_argument("--url", help="LCM URL (default: $LCM_DEFAULT_URL, else the rig's)")
+    parser.add_argument("logger_args", nargs="*", metavar="-- LCM_LOGGER_ARGS",
+                        help="more lcm-logger options after a --, e.g. -- --channel 'WAM_.*'")
+    parser.set_defaults(func=record)
+
+
+def record(args) -> None:
+    args.dir.mkdir(parents=True, exist_ok=True)
+    path = args.dir / time.strftime("rig-%Y%m%d-%H%M%S.lcmlog")
+    logger = str(native_binary("lcm-logger"))
+    os.execv(logger, [logger, f"--lcm-url={bus_url(args.url)}", *args.logger_args, str(path)])

@@ -1,0 +1,52 @@
+# The rig as containers, one per service:
+#
+#     docker compose up --build
+#
+# Without Docker, `ait rig up` runs the same commands with the same environment as local processes.
+# Every service uses the host's network: LCM's UDP multicast with ttl=0 does not cross a Docker
+# bridge. To spread the rig over a lab's machines, give every host the same URL with ttl=1:
+#
+#     LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=1' docker compose up
+#
+# Services that later issues add, each `command: ["ait", "run", NAME]` with a heartbeat
+# healthcheck like monitor's:
+#   emulator    PyBullet WAM + BarrettHand + F/T + scene, the hardware stand-in
+#   camera      RGB-D camera on the robot's neck
+#   subject     simulated BCI user
+#   decoder     BCI decoder (OLE or Kalman) to 4-D commands
+#   teleop      keyboard / gamepad / scripted input instead of a BCI
+#   perception  segmentation, template matching, ICP, tracking
+#   assist      intent inference and arbitration (AIT or direct control)
+#   servo       task-space servo and joint control
+#   trials      the experimenter: scenes, instructions, scores
+
+name: ait-rig
+
+x-environment: &environment
+  LCM_DEFAULT_URL: ${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
+  PYTHONUNBUFFERED: "1"  # lines reach the merged output as they are written
+
+x-service: &service
+  build: .
+  image: ait-rig
+  network_mode: host
+  restart: unless-stopped
+  environment: *environment
+
+services:
+  logger:
+    <<: *service
+    # a relative folder: /rig/logs in the container (WORKDIR /rig), ./logs under `ait rig up`
+    command: ["ait", "record", "--dir", "logs"]
+    volumes:
+      - ./logs:/rig/logs
+
+  monitor:
+    <<: *service
+    command: ["ait", "run", "monitor"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "monitor", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 5s
+      retries: 3

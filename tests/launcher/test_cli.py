@@ -1,0 +1,79 @@
+"""``ait rig up | check`` as a user runs them: a process that starts the rig and stops it on SIGTERM."""
+
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from tests.fixtures.bus import REPO, ait_command, private_url, stop
+from tests.fixtures.output import Lines
+
+pytestmark = pytest.mark.network
+
+LOOP = "import os, time; print('up', os.getpid())\nwhile True: time.sleep(0.1)"
+
+
+def rig(*args: str, url: str) -> tuple[subprocess.Popen, Lines]:
+    """``ait rig ARGS`` with ``url`` as the environment's LCM URL, and its output as it comes."""
+    process = subprocess.Popen([*ait_command(), "rig", *args], env={**os.environ, "LCM_DEFAULT_URL": url},
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    out = Lines()
+    out.follow(process.stdout)
+    return process, out
+
+
+def alive(pid: int) -> bool:
+    """Exists and is not a zombie (dead, waiting for the parent it was handed to)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except FileNotFoundError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def test_sigterm_stops_every_service_and_what_they_started(compose_file):
+    path = compose_file(yaml.safe_dump({"services": {
+        "loop": {"command": [sys.executable, "-u", "-c", LOOP], "restart": "always"},
+        "shell": {"command": ["sh", "-c", "sleep 60 & echo sleeping $!; wait"]},
+    }}))
+    launcher, out = rig("up", "--file", str(path), url=private_url())
+    pids = [int(m[1]) for m in out.wait_for(r"started \w+ \(pid (\d+)\)", count=2)]
+    pids.append(int(out.wait_for(r"shell \| sleeping (\d+)")[0][1]))
+    out.wait_for(r"loop +\| up")
+    assert stop(launcher, timeout_s=10) == 0, out
+    assert not [pid for pid in pids if alive(pid)], f"left running:\n{out}"
+    assert out.matches(r"exit codes: loop -15, shell -15")
+
+
+def test_the_repo_compose_file_runs_a_healthy_monitor():
+    url = private_url()
+    launcher, out = rig("up", "--file", str(REPO / "compose.yaml"), "--only", "monitor", url=url)
+    try:
+        health = subprocess.run([*ait_command(), "health", "monitor", "--url", url, "--timeout-s", "10"],
+                                capture_output=True, text=True, timeout=20)
+        assert health.returncode == 0, f"{health.stderr}\n{out}"
+    finally:
+        assert stop(launcher, timeout_s=10) == 0, out
+    assert out.matches(r"exit codes: monitor 0$")
+
+
+def test_up_refuses_to_start_when_the_bus_does_not_work(compose_file):
+    path = compose_file(yaml.safe_dump({"services": {"loop": {"command": [sys.executable, "-c", LOOP]}}}))
+    launcher, out = rig("up", "--file", str(path), url="udpm://239.255.76.67:99999?ttl=0")
+    assert launcher.wait(timeout=10) == 1
+    out.wait_for("ip route add 224.0.0.0/4 dev lo")
+    out.wait_for("error: not starting the rig")
+    assert not out.matches("started")
+
+
+def test_check_says_ok_or_how_to_fix_the_bus():
+    check, out = rig("check", url=private_url())
+    assert check.wait(timeout=10) == 0
+    out.wait_for(r"LCM at udpm://239.255.76.67:\d+\?ttl=0&recv_buf_size=\d+: OK")
+    check, out = rig("check", url="udpm://239.255.76.67:99999?ttl=0")
+    assert check.wait(timeout=10) == 1
+    out.wait_for("ip route add 224.0.0.0/4 dev lo")

@@ -1,0 +1,87 @@
+"""compose.yaml: valid by the Compose Specification, and consistent with the rig it starts."""
+
+import argparse
+import json
+import re
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+
+from ait.cli import build_parser
+from ait.contract import CHANNELS
+from ait.launcher.compose import load_compose
+from ait.runtime.transport import DEFAULT_URL
+from ait.services import REGISTRY, load
+
+REPO = Path(__file__).resolve().parents[1]
+COMPOSE_FILE = REPO / "compose.yaml"
+SCHEMA_FILE = REPO.parent / "shared" / "schemas" / "compose-spec.json"
+RESTART = re.compile(r"no|always|unless-stopped|on-failure(:\d+)?")
+
+
+@pytest.fixture(scope="module")
+def document() -> dict:
+    return yaml.safe_load(COMPOSE_FILE.read_text())
+
+
+def ait_commands() -> dict[str, argparse.Namespace]:
+    """Each ``ait`` command of a service, parsed as ``ait`` would parse it (argparse exits on a bad one)."""
+    parser = build_parser()
+    return {name: parser.parse_args(spec.command[1:])
+            for name, spec in load_compose(COMPOSE_FILE).services.items() if spec.command[0] == "ait"}
+
+
+def test_the_file_follows_the_compose_specification(document):
+    if not SCHEMA_FILE.is_file():
+        pytest.skip(f"the Compose Specification schema is not at {SCHEMA_FILE} (the shared folder "
+                    f"beside the repo)")
+    schema = json.loads(SCHEMA_FILE.read_text())
+    errors = jsonschema.validators.validator_for(schema)(schema).iter_errors(document)
+    assert not [f"{'.'.join(map(str, e.absolute_path))}: {e.message}" for e in errors]
+
+
+def test_every_service_uses_the_host_network(document):
+    assert {name: s.get("network_mode") for name, s in document["services"].items()} == \
+        {name: "host" for name in document["services"]}, "ttl=0 multicast does not cross a bridge network"
+
+
+def test_every_command_is_an_ait_subcommand(document):
+    assert set(ait_commands()) == set(document["services"]), "the image has the rig's tools as `ait` subcommands"
+
+
+def test_every_registered_service_runs_with_contract_channels():
+    run = {name: args.service for name, args in ait_commands().items() if args.command == "run"}
+    assert sorted(run.values()) == sorted(REGISTRY), "one compose service per registered service"
+    for compose_name, service in run.items():
+        service_cls = load(service)
+        assert service_cls.name == compose_name, "the compose name is the name its heartbeat gives"
+        channels = {i.channel for i in service_cls.inputs} | set(service_cls.outputs)
+        assert channels <= set(CHANNELS), f"{service}: channels not in ait/contract.py"
+
+
+def test_restart_policies_are_valid(document):
+    for name, service in document["services"].items():
+        assert RESTART.fullmatch(service.get("restart", "no")), f"{name}: restart: {service['restart']!r}"
+
+
+def test_the_lcm_url_is_defined_once_and_given_to_every_service():
+    definitions = re.findall(r"^\s*-?\s*LCM_DEFAULT_URL\s*[:=]", COMPOSE_FILE.read_text(), re.MULTILINE)
+    assert len(definitions) == 1
+    urls = {spec.environment.get("LCM_DEFAULT_URL") for spec in load_compose(COMPOSE_FILE, {}).services.values()}
+    assert urls == {DEFAULT_URL}, "without LCM_DEFAULT_URL set, the rig's default URL"
+
+
+def test_every_running_service_is_checked_by_its_own_heartbeat(document):
+    services = document["services"]
+    running = {name for name, args in ait_commands().items() if args.command == "run"}
+    assert running <= {name for name, service in services.items() if "healthcheck" in service}
+    parser = build_parser()
+    for name, service in services.items():
+        if "healthcheck" not in service:
+            continue
+        test = service["healthcheck"]["test"]
+        assert test[:2] == ["CMD", "ait"], f"{name}: healthcheck {test}"
+        check = parser.parse_args(test[2:])
+        assert (check.command, check.name) == ("health", name)
