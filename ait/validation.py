@@ -80,12 +80,16 @@ def _structure(msg_type: type) -> _Structure:
 
 def _check_structure(msg) -> None:
     plan = _structure(type(msg))
+    # reasons are formatted only on failure: this runs for every message at 500 Hz
     for name, size in plan.sized:
-        check(len(getattr(msg, name)) == getattr(msg, size), f"length of {name}")
+        if len(getattr(msg, name)) != getattr(msg, size):
+            raise InvalidMessage(f"length of {name}")
     for name in plan.floats:
-        check(math.isfinite(getattr(msg, name)), f"non-finite {name}")
+        if not math.isfinite(getattr(msg, name)):
+            raise InvalidMessage(f"non-finite {name}")
     for name in plan.float_arrays:
-        check(all(map(math.isfinite, getattr(msg, name))), f"non-finite {name}")
+        if not all(map(math.isfinite, getattr(msg, name))):
+            raise InvalidMessage(f"non-finite {name}")
     for name in plan.nested:
         _check_structure(getattr(msg, name))
     for name in plan.nested_arrays:
@@ -102,19 +106,23 @@ def _enum_values(msg_type: type, prefix: str) -> frozenset[int]:
 
 
 def _enum(value: int, allowed: frozenset[int], field: str) -> None:
-    check(value in allowed, f"unknown {field}")
+    if value not in allowed:
+        raise InvalidMessage(f"unknown {field}")
 
 
 def _unit_quaternion(q: Sequence[float], field: str) -> None:
-    check(abs(math.hypot(*q) - 1.0) <= QUATERNION_NORM_TOLERANCE, f"{field} not a unit quaternion")
+    if not abs(math.hypot(*q) - 1.0) <= QUATERNION_NORM_TOLERANCE:
+        raise InvalidMessage(f"{field} not a unit quaternion")
 
 
 def _within(value: float, low: float, high: float, field: str) -> None:
-    check(low <= value <= high, f"{field} out of range")
+    if not low <= value <= high:
+        raise InvalidMessage(f"{field} out of range")
 
 
 def _norm_at_most(vector: Sequence[float], limit: float, field: str) -> None:
-    check(math.hypot(*vector) <= limit, f"{field} too large")
+    if not math.hypot(*vector) <= limit:
+        raise InvalidMessage(f"{field} too large")
 
 
 # --- rules per type ----------------------------------------------------------------------------

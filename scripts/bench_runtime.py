@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Measures the runtime's figures on this machine and prints them.
 
-1. Round trip between two processes over udpm ttl=0: raw LCM (bytes echoed by a bare LCM loop)
-   beside the runtime (two services under `ait run`), 5,000 trips each.
+1. Round trip between two processes over udpm ttl=0, 5,000 trips each: raw LCM (bytes echoed by a
+   bare LCM loop), raw LCM with typed messages (the same loop decoding the command and encoding an
+   answer, as hand-written LCM code does), and the runtime (two services under `ait run`, which also
+   validate every message they receive and publish).
 2. A 500 Hz periodic task in real time for 30 s: lateness and overruns, idle and with another
    process keeping one core busy.
 3. Lockstep speed: virtual seconds per wall second for an empty 500 Hz + 33 Hz schedule.
 
-Usage: python scripts/bench_runtime.py [--seconds 30] [--trips 5000]
+Usage: python scripts/bench_runtime.py [--seconds 30]
 """
 
 import argparse
@@ -33,7 +35,22 @@ AIT = str(Path(sys.executable).with_name("ait"))
 RAW_ECHO = """
 import lcm, sys
 lc = lcm.LCM(sys.argv[1])
-lc.subscribe("PING", lambda channel, data: lc.publish("PONG", data))
+lc.subscribe("USER_COMMAND", lambda channel, data: lc.publish("SERVO_TARGET", data))
+while True:
+    lc.handle()
+"""
+TYPED_ECHO = """
+import lcm, sys
+from ait import msgs
+
+def answer(channel, data):
+    command = msgs.user_command_t.decode(data)
+    target = msgs.servo_target_t()
+    target.cause_utime = command.utime
+    lc.publish("SERVO_TARGET", target.encode())
+
+lc = lcm.LCM(sys.argv[1])
+lc.subscribe("USER_COMMAND", answer)
 while True:
     lc.handle()
 """
@@ -48,18 +65,27 @@ def percentiles_us(samples) -> str:
     return f"p50 {p50:7.1f} us   p99 {p99:7.1f} us   max {max(samples):8.1f} us"
 
 
-def raw_round_trips(trips: int) -> list[float]:
+def raw_round_trips(echo_code: str, typed: bool) -> list[float]:
     url = private_url()
-    echo = subprocess.Popen([sys.executable, "-c", RAW_ECHO, url])
+    echo = subprocess.Popen([sys.executable, "-c", echo_code, url])
     lc = lcm.LCM(url)
     answers = []
-    lc.subscribe("PONG", lambda channel, data: answers.append(time.perf_counter()))
+
+    def on_answer(channel, data):
+        if typed:
+            msgs.servo_target_t.decode(data)
+        answers.append(time.perf_counter())
+
+    lc.subscribe("SERVO_TARGET", on_answer)
+    command = msgs.user_command_t()
+    command.source = "bench"
     samples = []
     try:
-        while len(samples) < trips:
+        while len(samples) < TRIPS:
             answers.clear()
             sent = time.perf_counter()
-            lc.publish("PING", b"x" * 64)
+            command.utime = len(samples) + 1
+            lc.publish("USER_COMMAND", command.encode())
             ready, _, _ = select.select([lc.fileno()], [], [], 0.1)
             if ready:
                 lc.handle()
@@ -144,7 +170,8 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=30.0, help="length of each real-time run")
     args = parser.parse_args()
     print(f"round trip over udpm ttl=0, {TRIPS} trips")
-    print(f"  raw LCM       {percentiles_us(raw_round_trips(TRIPS))}")
+    print(f"  raw LCM       {percentiles_us(raw_round_trips(RAW_ECHO, typed=False))}")
+    print(f"  typed LCM     {percentiles_us(raw_round_trips(TYPED_ECHO, typed=True))}")
     rt = runtime_round_trips()
     print(f"  runtime       p50 {rt['p50_us']:7.1f} us   p99 {rt['p99_us']:7.1f} us   max {rt['max_us']:8.1f} us")
     print(f"500 Hz task in real time, {args.seconds:g} s")
