@@ -27,6 +27,7 @@ import numpy as np
 from ait import msgs
 
 SCRIPTS = Path(__file__).resolve().parent
+REPO = SCRIPTS.parent
 sys.path.insert(0, str(SCRIPTS))
 
 from bench_services import TRIPS, EmptySchedule  # noqa: E402
@@ -97,8 +98,9 @@ def raw_round_trips(echo_code: str, typed: bool) -> list[float]:
 
 
 def start(service: str, url: str) -> subprocess.Popen:
-    env = {**os.environ, "PYTHONPATH": str(SCRIPTS), "LCM_DEFAULT_URL": url}
-    return subprocess.Popen([AIT, "run", f"bench_services:{service}"], env=env, stderr=subprocess.DEVNULL)
+    """``service`` is a ``module:Class`` under scripts/ or the repo (the tests' fixtures)."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join((str(SCRIPTS), str(REPO))), "LCM_DEFAULT_URL": url}
+    return subprocess.Popen([AIT, "run", service], env=env, stderr=subprocess.DEVNULL)
 
 
 def heartbeats_of(url: str, name: str, until, timeout_s: float) -> list[msgs.heartbeat_t]:
@@ -122,7 +124,7 @@ def heartbeats_of(url: str, name: str, until, timeout_s: float) -> list[msgs.hea
 
 def runtime_round_trips() -> dict[str, float]:
     url = private_url()
-    processes = [start("Echo", url), start("RoundTrips", url)]
+    processes = [start("tests.fixtures.services:Ponger", url), start("bench_services:RoundTrips", url)]
     try:
         beats = heartbeats_of(url, "bench_round_trips",
                               lambda b: b and "trips" in b[-1].metric_names, timeout_s=120)
@@ -136,7 +138,7 @@ def runtime_round_trips() -> dict[str, float]:
 def lateness(seconds: float, load: bool) -> str:
     url = private_url()
     burner = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if load else None
-    tick = start("Tick", url)
+    tick = start("bench_services:Tick", url)
     try:
         beats = heartbeats_of(url, "bench_tick", lambda b: len(b) >= seconds + 2, timeout_s=seconds + 30)
     finally:

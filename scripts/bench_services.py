@@ -1,4 +1,5 @@
-"""Services that the runtime benchmarks run with ``ait run bench_services:NAME`` (PYTHONPATH=scripts)."""
+"""Services that the runtime benchmarks run with ``ait run bench_services:NAME`` (PYTHONPATH=scripts);
+the echo they talk to is the tests' ``Ponger``."""
 
 import numpy as np
 
@@ -15,22 +16,9 @@ def _command(now: int) -> msgs.user_command_t:
     return cmd
 
 
-class Echo(Service):
-    """Answers every USER_COMMAND with a SERVO_TARGET whose cause is the command's utime."""
-
-    name = "bench_echo"
-    inputs = (Input("USER_COMMAND", "on_command"),)
-    outputs = ("SERVO_TARGET",)
-
-    def on_command(self, msg, now):
-        target = msgs.servo_target_t()
-        target.utime = now
-        target.cause_utime = msg.utime
-        self.ctx.publish("SERVO_TARGET", target)
-
-
 class RoundTrips(Service):
-    """Sends the next command as soon as the previous one is answered, TRIPS times, and reports the
+    """Sends the next command as soon as the previous one is answered (by ``Ponger``, which
+    answers with the command's utime as the cause), TRIPS times, and reports the
     round-trip percentiles (runtime-clock microseconds) in its heartbeat metrics."""
 
     name = "bench_round_trips"

@@ -47,3 +47,20 @@ def test_a_bad_parameter_is_refused_before_the_service_starts():
     output, _ = process.communicate(timeout=15)
     assert process.returncode == 2
     assert "parameter 'silence_timeout_s': expected a number, got 'soon'" in output
+
+
+def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overruns():
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    sluggish = start_service("tests.fixtures.services:Sluggish", url)
+    try:
+        assert heartbeats.wait_for(lambda hb: "sluggish" in hb and hb["sluggish"].uptime_s >= 3, timeout_s=15)
+        step = heartbeats.latest["sluggish"].tasks[0]  # a whole second's window
+    finally:
+        assert stop(sluggish) == 0
+    slow_runs = step.runs // 20
+    # a 35 ms run started at D passes the deadlines D + 10 and D + 20 entirely: both are skipped,
+    # not made up in a burst; D + 30 is still current and runs 5 ms late
+    assert step.overruns == 2 * slow_runs
+    assert 0.004 < step.lateness_max_s < 0.015
+    assert step.achieved_hz < 95
