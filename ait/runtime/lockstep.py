@@ -9,7 +9,7 @@ t is handled at t. With the same seed and inputs, two runs publish the same byte
 
 import heapq
 import zlib
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -47,7 +47,7 @@ class Lockstep:
         self._lc = lcm.LCM("memq://")
         self._hosts: list[ServiceHost] = []
         self._queue: list[_Due] = []
-        self._started = False
+        self._started = self._closed = False
         self._log = lcm.EventLog(str(record), "w", overwrite=True) if record else None
         if self._log:
             self.tap(".*", lambda channel, data, now: self._log.write_event(now, channel, data))
@@ -80,10 +80,10 @@ class Lockstep:
         self._lc.subscribe(channel_regex, lambda channel, data: callback(channel, data, self.now))
 
     def start(self) -> None:
+        """Starts every service, then delivers what was published before or while they started."""
         self._started = True
         for host in self._hosts:
             host.start(self.now)
-            self._drain()
         order = 0
         for host in self._hosts:
             for timer in host.timers:
@@ -112,6 +112,9 @@ class Lockstep:
         self.run_until(self.now + round(seconds * 1e6), stop_when)
 
     def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
         for host in self._hosts:
             host.stop(self.now)
         self._drain()
@@ -132,13 +135,3 @@ class Lockstep:
         handle = self._lc.handle_timeout
         while handle(0) > 0:
             pass
-
-
-def run_services(services: Iterable[tuple[type[Service], object]], seconds: float, seed: int = 0,
-                 record: Path | None = None) -> Lockstep:
-    """Runs services together for ``seconds`` of virtual time; the runner is returned closed."""
-    with Lockstep(seed=seed, record=record) as sim:
-        for service_cls, params in services:
-            sim.add(service_cls, params)
-        sim.run_for(seconds)
-    return sim

@@ -5,7 +5,7 @@ import pytest
 from ait import msgs
 from ait.runtime import Lockstep
 from ait.runtime.lockstep import DEFAULT_START_UTIME
-from tests.fixtures.services import NoisyFilter, NoisySource, Pinger, Ponger, RateProbe
+from tests.fixtures.services import NoisyFilter, NoisySource, Pinger, Ponger, RateProbe, user_command
 
 
 def test_periodic_tasks_fire_at_exactly_their_rates_over_ten_seconds():
@@ -78,3 +78,24 @@ def test_services_cannot_be_added_after_start():
         sim.run_for(0.1)
         with pytest.raises(RuntimeError, match="before start"):
             sim.add(Ponger)
+
+
+def test_run_until_stops_after_the_step_where_the_condition_holds():
+    with Lockstep() as sim:
+        probe = sim.add(RateProbe)
+        sim.run_for(10.0, stop_when=lambda: len(probe.bin_times) == 5)
+        assert sim.now == DEFAULT_START_UTIME + 4 * 30000
+        sim.run_for(0.031)  # and goes on from there, with the timers still due at that time
+        assert len(probe.bin_times) == 6
+        assert probe.fast_times[-1] == DEFAULT_START_UTIME + 150_000
+
+
+def test_messages_published_before_start_reach_services_once_all_have_started():
+    with Lockstep() as sim:
+        sim.add(Ponger)
+        answers = []
+        sim.tap("SERVO_TARGET", lambda channel, data, now: answers.append(now))
+        sim.publish("USER_COMMAND", user_command(5))
+        assert answers == []
+        sim.start()
+        assert answers == [DEFAULT_START_UTIME]
