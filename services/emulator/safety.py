@@ -1,0 +1,73 @@
+"""The WAM's safety module, as the emulator plays it: when the motors may follow commands.
+
+Like the real arm, the emulator faults on a joint over its velocity limit, on a command far beyond
+the torque limits, and when commands stop coming (the watchdog); a faulted or idle WAM has its
+motors shorted, which damps motion rather than holding it, so an arm without a controller sinks
+slowly instead of falling. A reset clears a fault; the next command activates the motors again.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ait import msgs
+
+ACTIVE = msgs.wam_state_t.SAFETY_ACTIVE
+IDLE = msgs.wam_state_t.SAFETY_IDLE
+FAULT_VELOCITY = msgs.wam_state_t.SAFETY_FAULT_VELOCITY
+FAULT_TIMEOUT = msgs.wam_state_t.SAFETY_FAULT_TIMEOUT
+FAULT_TORQUE = msgs.wam_state_t.SAFETY_FAULT_TORQUE
+FAULTS = (FAULT_VELOCITY, FAULT_TIMEOUT, FAULT_TORQUE)
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    velocity_rad_s: np.ndarray  # (7,) hardware velocity limits
+    torque_nm: np.ndarray  # (7,) torque limits: commands are clipped to them
+    torque_fault_factor: float  # a command beyond factor x limit faults the arm
+    watchdog_s: float  # longest silence between commands while active
+    damping_nm_s: np.ndarray  # (7,) shorted-motor damping, tau = -damping * qd
+
+
+class Safety:
+    """Decides, every physics step, whether the motors follow the command or are shorted."""
+
+    def __init__(self, limits: SafetyLimits):
+        self.limits = limits
+        self.state = IDLE
+        self.reason = ""
+        self._last_command_us: int | None = None
+
+    def on_command(self, now: int, torque: np.ndarray, reset: bool) -> None:
+        """A command arrived: a reset clears a fault; otherwise it activates an idle arm, or faults
+        it when it asks for far more torque than the motors have."""
+        self._last_command_us = now
+        if reset:
+            self.state, self.reason = IDLE, ""
+            return
+        if self.state in FAULTS:
+            return
+        excess = np.abs(torque) > self.limits.torque_fault_factor * self.limits.torque_nm
+        if excess.any():
+            return self._fault(FAULT_TORQUE, f"J{int(np.argmax(excess)) + 1} commanded "
+                                             f"{torque[np.argmax(excess)]:.1f} N m")
+        self.state = ACTIVE
+
+    def check(self, now: int, velocity: np.ndarray) -> None:
+        """Called every physics step with the measured joint velocities."""
+        if self.state == ACTIVE and (now - self._last_command_us) > self.limits.watchdog_s * 1e6:
+            self._fault(FAULT_TIMEOUT, f"no WAM_COMMAND for {(now - self._last_command_us) / 1e3:.0f} ms")
+        over = np.abs(velocity) > self.limits.velocity_rad_s
+        if over.any() and self.state not in FAULTS:
+            joint = int(np.argmax(over))
+            self._fault(FAULT_VELOCITY, f"J{joint + 1} at {velocity[joint]:.2f} rad/s "
+                                        f"(limit {self.limits.velocity_rad_s[joint]:.2f})")
+
+    def torques(self, commanded: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+        """What the motors apply: the clipped command when active, shorted-motor damping otherwise."""
+        if self.state == ACTIVE:
+            return np.clip(commanded, -self.limits.torque_nm, self.limits.torque_nm)
+        return np.clip(-self.limits.damping_nm_s * velocity, -self.limits.torque_nm, self.limits.torque_nm)
+
+    def _fault(self, state: int, reason: str) -> None:
+        self.state, self.reason = state, reason
