@@ -1,0 +1,51 @@
+"""Depth noise of a structured-light RGB-D sensor (Kinect-like), applied to a perfect depth image.
+
+Such a sensor measures disparity, in 1/8 pixel steps, against a projector ``baseline_m`` away:
+depth is quantised in steps that grow with the square of the range, and so does its random error
+(Khoshelham and Elberink 2012: about 1.4 mm at 1 m, growing as z^2). Where depth jumps (object
+edges), the projector's pattern is shadowed and the sensor returns nothing; a few pixels drop out
+at random, and nothing is returned outside the working range.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class DepthNoise:
+    focal_px: float = 580.0  # of the sensor's native 640 x 480 disparity image
+    baseline_m: float = 0.075
+    subpixel: float = 1 / 8
+    sigma_per_m2: float = 1.4e-3  # random error at 1 m, times z^2
+    edge_jump_m: float = 0.03  # a jump larger than this to a neighbour invalidates the pixel
+    dropout: float = 0.002  # fraction of pixels lost at random
+    min_range_m: float = 0.4
+    max_range_m: float = 4.0
+
+    def quantised(self, depth_m: np.ndarray) -> np.ndarray:
+        """Depth rounded to the nearest representable disparity."""
+        fb = self.focal_px * self.baseline_m
+        disparity = np.round(fb / depth_m / self.subpixel) * self.subpixel
+        return fb / disparity
+
+
+def noisy_depth(depth_m: np.ndarray, noise: DepthNoise, rng: np.random.Generator) -> np.ndarray:
+    """What the sensor reports for a perfect depth image; 0 where it reports nothing."""
+    depth = depth_m + rng.normal(size=depth_m.shape) * noise.sigma_per_m2 * depth_m ** 2
+    valid = (depth_m >= noise.min_range_m) & (depth_m <= noise.max_range_m)
+    valid &= ~_edges(depth_m, noise.edge_jump_m)
+    valid &= rng.random(depth_m.shape) >= noise.dropout
+    return np.where(valid, noise.quantised(np.clip(depth, noise.min_range_m, None)), 0.0)
+
+
+def _edges(depth_m: np.ndarray, jump_m: float) -> np.ndarray:
+    """Pixels with a 4-neighbour more than ``jump_m`` away in depth."""
+    edges = np.zeros(depth_m.shape, bool)
+    vertical = np.abs(np.diff(depth_m, axis=0)) > jump_m
+    horizontal = np.abs(np.diff(depth_m, axis=1)) > jump_m
+    edges[1:] |= vertical
+    edges[:-1] |= vertical
+    edges[:, 1:] |= horizontal
+    edges[:, :-1] |= horizontal
+    return edges

@@ -1,0 +1,68 @@
+"""The camera's matrices agree with the pinhole model: PyBullet renders a point where the
+intrinsics and the pose say it projects, at the depth the geometry gives."""
+
+import math
+
+import numpy as np
+import pybullet
+import pytest
+from pybullet_utils.bullet_client import BulletClient
+
+from ait.services.camera.optics import (Intrinsics, camera2world_from_look_at, depth_from_buffer,
+                                        opengl_projection_matrix, opengl_view_matrix)
+
+NEAR, FAR = 0.1, 5.0
+RADIUS = 0.01
+
+
+def test_look_at_gives_an_optical_frame_with_rows_running_down():
+    pose = camera2world_from_look_at(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 1.0]))
+    np.testing.assert_allclose(pose[:3, 2], [1, 0, 0])  # z forward
+    np.testing.assert_allclose(pose[:3, 1], [0, 0, -1])  # y down
+    np.testing.assert_allclose(pose[:3, 0], [0, -1, 0])  # x right (looking along +x, right is -y)
+    with pytest.raises(ValueError, match="straight along world_up"):
+        camera2world_from_look_at(np.zeros(3), np.array([0.0, 0.0, 1.0]))
+
+
+def test_intrinsics_from_the_field_of_view():
+    k = Intrinsics.from_fov(320, 240, math.radians(45))
+    assert k.fy == pytest.approx(120 / math.tan(math.radians(22.5)))
+    assert (k.cx, k.cy) == (159.5, 119.5)
+
+
+def _render(client, intrinsics, camera2world):
+    _, _, _, depth, segmentation = client.getCameraImage(
+        intrinsics.width, intrinsics.height, opengl_view_matrix(camera2world),
+        opengl_projection_matrix(intrinsics, NEAR, FAR), renderer=pybullet.ER_TINY_RENDERER)
+    shape = (intrinsics.height, intrinsics.width)
+    return depth_from_buffer(np.reshape(depth, shape), NEAR, FAR), np.reshape(segmentation, shape)
+
+
+def test_a_rendered_point_lands_where_the_pinhole_model_projects_it():
+    client = BulletClient(pybullet.DIRECT)
+    try:
+        client.createMultiBody(0, client.createCollisionShape(pybullet.GEOM_PLANE),
+                               client.createVisualShape(pybullet.GEOM_PLANE))
+        point = np.array([0.6, -0.25, 0.03])
+        sphere = client.createMultiBody(0, -1, client.createVisualShape(pybullet.GEOM_SPHERE, radius=RADIUS),
+                                        basePosition=point.tolist())
+        intrinsics = Intrinsics.from_fov(320, 240, math.radians(45))
+        camera2world = camera2world_from_look_at(np.array([-0.1, -0.2, 0.9]), np.array([0.55, -0.2, 0.0]))
+        depth, segmentation = _render(client, intrinsics, camera2world)
+    finally:
+        client.disconnect()
+
+    in_camera = np.linalg.inv(camera2world) @ np.append(point, 1.0)
+    u = intrinsics.fx * in_camera[0] / in_camera[2] + intrinsics.cx
+    v = intrinsics.fy * in_camera[1] / in_camera[2] + intrinsics.cy
+    rows, cols = np.nonzero(segmentation == sphere)
+    assert (cols.mean(), rows.mean()) == pytest.approx((u, v), abs=1.0)  # a few pixels wide
+    # the nearest surface of the sphere is its radius closer than its centre, give or take
+    assert depth[round(v), round(u)] == pytest.approx(in_camera[2] - RADIUS, abs=0.003)
+
+    # the floor (z = 0) everywhere it is seen: where each pixel's ray meets the plane
+    rows, cols = np.nonzero(segmentation == 0)
+    rays = camera2world[:3, :3] @ np.stack([(cols - intrinsics.cx) / intrinsics.fx,
+                                            (rows - intrinsics.cy) / intrinsics.fy, np.ones(len(rows))])
+    expected = -camera2world[2, 3] / rays[2]
+    np.testing.assert_allclose(depth[rows, cols], expected, rtol=2e-3)
