@@ -37,7 +37,7 @@ services:
   logger:
     <<: *service
     # a relative folder: /rig/logs in the container (WORKDIR /rig), ./logs under `ait rig up`
-    command: ["ait", "record", "--dir", "logs"]
+    command: ["ait", "record", "--dir", "logs", "--", "--quiet"]
     volumes:
       - ./logs:/rig/logs
 
