@@ -73,7 +73,13 @@ class Arm:
     velocity_limits_rad_s: np.ndarray  # (7,)
     pid_torque_limits_n_m: np.ndarray  # (7,) the joint controller's share (gravity comes on top)
     motor_torque_limits_n_m: np.ndarray  # (7,) what the motors apply at most
-    home_rad: np.ndarray  # (7,)
+    home_rad: np.ndarray  # (7,) Barrett's folded pose
+    neutral_rad: np.ndarray  # (7,) the experiments' start: the hand over the table, palm down
+
+    @property
+    def poses_rad(self) -> dict[str, np.ndarray]:
+        """The named poses (scenes name their start pose)."""
+        return {"home": self.home_rad, "neutral": self.neutral_rad}
     links: tuple[Body, ...]  # link i in DH frame i
 
 
@@ -230,15 +236,12 @@ def _shape(field: _Field) -> Shape:
 
 def _arm(field: _Field) -> Arm:
     fields = field.mapping("j1_height_m", "dh", "position_limits_rad", "velocity_limits_rad_s",
-                           "pid_torque_limits_n_m", "motor_torque_limits_n_m", "home_rad", "links")
+                           "pid_torque_limits_n_m", "motor_torque_limits_n_m", "home_rad", "neutral_rad",
+                           "links")
     limits = fields["position_limits_rad"].array((N_ARM_JOINTS, 2))
     for i, (lower, upper) in enumerate(limits):
         if lower >= upper:
             fields["position_limits_rad"].sub(i).fail("lower limit not below upper")
-    home = fields["home_rad"].array((N_ARM_JOINTS,))
-    for i, (angle, (lower, upper)) in enumerate(zip(home, limits)):
-        if not lower <= angle <= upper:
-            fields["home_rad"].sub(i).fail("outside position_limits_rad")
     return Arm(
         j1_height_m=fields["j1_height_m"].number(positive=True),
         dh=fields["dh"].array((N_ARM_JOINTS, 3)),
@@ -246,9 +249,18 @@ def _arm(field: _Field) -> Arm:
         velocity_limits_rad_s=fields["velocity_limits_rad_s"].array((N_ARM_JOINTS,), positive=True),
         pid_torque_limits_n_m=fields["pid_torque_limits_n_m"].array((N_ARM_JOINTS,), positive=True),
         motor_torque_limits_n_m=fields["motor_torque_limits_n_m"].array((N_ARM_JOINTS,), positive=True),
-        home_rad=home,
+        home_rad=_pose(fields["home_rad"], limits),
+        neutral_rad=_pose(fields["neutral_rad"], limits),
         links=tuple(_body(item) for item in fields["links"].items(N_ARM_JOINTS)),
     )
+
+
+def _pose(field: _Field, limits: np.ndarray) -> np.ndarray:
+    pose = field.array((N_ARM_JOINTS,))
+    for i, (angle, (lower, upper)) in enumerate(zip(pose, limits)):
+        if not lower <= angle <= upper:
+            field.sub(i).fail("outside position_limits_rad")
+    return pose
 
 
 def _ft_sensor(field: _Field) -> FtSensor:

@@ -39,6 +39,7 @@ arm:
   # rounded up. An estimate: Barrett's peak joint torques are not in the references.
   motor_torque_limits_n_m: [30.0, 60.0, 30.0, 30.0, 10.0, 10.0, 6.0]
   home_rad: [0.0, -1.9, 0.0, 3.14, 0.0, 0.0, 0.0]
+  neutral_rad: [0.0, 0.5, 0.0, 2.0, 0.0, 0.64, 0.0]   # grasp frame at (0.52, 0, 0.40), palm down
   links:                      # link i in DH frame i
     - mass_kg: 10.768         # shoulder housing, below the J1/J2 origin (J1 axis is -y1)
       shapes: [{cylinder_m: [0.09, 0.2], axis: y, center_m: [0.0, 0.07, 0.0]}]

@@ -48,8 +48,8 @@ class HandParams:
     spread_speed_rad_s: float = 1.6
     finger_torque_nm: float = 1.2  # inner-link motor torque at full effort
     spread_torque_nm: float = 2.0
-    breakaway_torque_nm: float = 0.6  # load on a closing inner link that slips the clutch (below
-    # half effort the motor stalls before the clutch slips, and the finger does not wrap)
+    breakaway_fraction: float = 0.5  # the clutch slips at this fraction of the motor's full torque
+    # (below that effort the motor stalls before the clutch slips, and the finger does not wrap)
     position_gain_1_s: float = 10.0  # position mode: speed = gain x error, capped at full speed
     hold_torque_nm: float = 5.0  # what a non-backdrivable joint resists before it gives
 
@@ -59,6 +59,15 @@ class FingerReading:
     inner_rad: float
     outer_rad: float
     inner_load_nm: float  # torque the inner joint's motor is applying (its reaction to contact)
+
+
+def hand_params(hand) -> HandParams:
+    """The motors' ranges, speeds and torques from the robot description (``RobotDescription.hand``);
+    the clutch and the position loop keep the emulator's own figures."""
+    return HandParams(inner_max_rad=hand.inner.upper_rad, outer_max_rad=hand.outer.upper_rad,
+                      spread_max_rad=hand.spread.upper_rad, coupling=hand.outer_per_inner,
+                      finger_speed_rad_s=hand.inner.velocity_rad_s, spread_speed_rad_s=hand.spread.velocity_rad_s,
+                      finger_torque_nm=hand.inner.effort_n_m, spread_torque_nm=hand.spread.effort_n_m)
 
 
 class BarrettHand:
@@ -79,7 +88,7 @@ class BarrettHand:
         p = self.params
         speed = self._motor_speed(finger, reading.inner_rad, p.finger_speed_rad_s)
         torque = self.efforts[finger] * p.finger_torque_nm
-        if speed > 0 and reading.inner_load_nm >= p.breakaway_torque_nm:
+        if speed > 0 and reading.inner_load_nm >= p.breakaway_fraction * p.finger_torque_nm:
             self.breakaway[finger] = True
         elif speed < 0:
             self.breakaway[finger] = False

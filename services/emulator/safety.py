@@ -29,6 +29,16 @@ class SafetyLimits:
     damping_nm_s: np.ndarray  # (7,) shorted-motor damping, tau = -damping * qd
 
 
+@dataclass(frozen=True)
+class MotorOutput:
+    """The motors' torques (N m, J1..J7). Shorted, they only oppose motion: the physics applies
+    them as a brake of that strength, since an explicit damping torque on a light joint (the
+    wrist) would overshoot and go unstable at the physics step."""
+
+    torque_nm: np.ndarray
+    shorted: bool
+
+
 class Safety:
     """Decides, every physics step, whether the motors follow the command or are shorted."""
 
@@ -63,11 +73,12 @@ class Safety:
             self._fault(FAULT_VELOCITY, f"J{joint + 1} at {velocity[joint]:.2f} rad/s "
                                         f"(limit {self.limits.velocity_rad_s[joint]:.2f})")
 
-    def torques(self, commanded: np.ndarray, velocity: np.ndarray) -> np.ndarray:
-        """What the motors apply: the clipped command when active, shorted-motor damping otherwise."""
+    def motor_output(self, commanded: np.ndarray, velocity: np.ndarray) -> "MotorOutput":
+        """What the motors apply: the clipped command when active, shorted-motor damping otherwise
+        (back-EMF, which no current limit bounds)."""
         if self.state == ACTIVE:
-            return np.clip(commanded, -self.limits.torque_nm, self.limits.torque_nm)
-        return np.clip(-self.limits.damping_nm_s * velocity, -self.limits.torque_nm, self.limits.torque_nm)
+            return MotorOutput(np.clip(commanded, -self.limits.torque_nm, self.limits.torque_nm), shorted=False)
+        return MotorOutput(-self.limits.damping_nm_s * velocity, shorted=True)
 
     def _fault(self, state: int, reason: str) -> None:
         self.state, self.reason = state, reason

@@ -24,10 +24,15 @@ def test_idle_until_the_first_command_then_active(safety):
 
 def test_torques_are_clipped_when_active_and_damping_otherwise(safety):
     velocity = np.full(7, 0.5)
-    np.testing.assert_allclose(safety.torques(np.full(7, 10.0), velocity), np.full(7, -1.0))  # idle: shorted
+    idle = safety.motor_output(np.full(7, 10.0), velocity)
+    assert idle.shorted
+    np.testing.assert_allclose(idle.torque_nm, np.full(7, -1.0))
     safety.on_command(0, np.full(7, 10.0), reset=False)
-    np.testing.assert_allclose(safety.torques(np.full(7, 30.0), velocity), [25, 20, 15, 15, 5, 5, 5])
-    np.testing.assert_allclose(safety.torques(np.full(7, -30.0), velocity), [-25, -20, -15, -15, -5, -5, -5])
+    active = safety.motor_output(np.full(7, 30.0), velocity)
+    assert not active.shorted
+    np.testing.assert_allclose(active.torque_nm, [25, 20, 15, 15, 5, 5, 5])
+    np.testing.assert_allclose(safety.motor_output(np.full(7, -30.0), velocity).torque_nm,
+                               [-25, -20, -15, -15, -5, -5, -5])
 
 
 def test_the_watchdog_faults_after_50_ms_without_a_command(safety):
@@ -46,7 +51,7 @@ def test_over_speed_faults_and_names_the_joint(safety):
     safety.check(1 * MS, np.array([0, 0.8, 0, 0, 0, 0, 0]))
     assert safety.state == FAULT_VELOCITY
     assert safety.reason == "J2 at 0.80 rad/s (limit 0.75)"
-    np.testing.assert_allclose(safety.torques(np.full(7, 5.0), np.full(7, 1.0)), np.full(7, -2.0))
+    np.testing.assert_allclose(safety.motor_output(np.full(7, 5.0), np.full(7, 1.0)).torque_nm, np.full(7, -2.0))
 
 
 def test_a_command_far_beyond_the_torque_limit_faults(safety):

@@ -1,0 +1,3 @@
+from ait.services.emulator.service import Emulator
+
+__all__ = ["Emulator"]

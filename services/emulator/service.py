@@ -1,0 +1,155 @@
+"""The emulator: the WAM, its wrist F/T sensor, the BarrettHand and the scene, in PyBullet.
+
+It stands in for the hardware: it serves WAM_STATE and WAM_FT at 500 Hz and HAND_STATE at 50 Hz,
+takes WAM_COMMAND torques (clipped to the limits, as libbarrett's driver does) and HAND_COMMAND,
+and faults like the real arm (over-speed, command silence, absurd torque: the motors are then
+shorted and damp the motion). The simulation-only channels let the experimenter build scenes
+(SIM_CONTROL, answered on SIM_EVENT) and see the truth (SIM_TRUTH).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ait import msgs
+from ait.runtime import Input, Periodic, Service, param
+from ait.services.emulator.hand import BarrettHand, hand_params
+from ait.services.emulator.safety import Safety, SafetyLimits
+from ait.services.emulator.world import SceneError, World
+
+OP_RESET, OP_SPAWN, OP_REMOVE, OP_PLACE = (msgs.sim_control_t.OP_RESET, msgs.sim_control_t.OP_SPAWN,
+                                           msgs.sim_control_t.OP_REMOVE, msgs.sim_control_t.OP_PLACE)
+
+
+@dataclass(frozen=True)
+class EmulatorParams:
+    scene: str = param("empty", "model-library scene loaded at start-up")
+    start_pose: str = param("home", "named arm pose at start-up and on reset")
+    substeps: int = param(1, "physics steps per 500 Hz control step")
+    gui: bool = param(False, "open the PyBullet window to watch (real time only)")
+    watchdog_s: float = param(0.05, "longest silence between WAM_COMMANDs before the arm faults")
+    torque_fault_factor: float = param(3.0, "a torque command beyond this many times the limit faults")
+    shorted_damping_factor: float = param(
+        2.0, "damping of a shorted (idle or faulted) motor, in torque limit / velocity limit: its "
+             "back-EMF matches the torque limit at 1/factor of the velocity limit")
+    ft_noise_n: float = param(0.05, "standard deviation of the F/T force noise (torque: x 0.01 m)")
+
+
+class Emulator(Service):
+    """PyBullet WAM + BarrettHand + wrist F/T + scene: the hardware stand-in."""
+
+    name = "emulator"
+    Params = EmulatorParams
+    inputs = (
+        Input("WAM_COMMAND", "on_wam_command"),
+        Input("HAND_COMMAND", "on_hand_command"),
+        Input("SIM_CONTROL", "on_sim_control"),
+    )
+    outputs = ("WAM_STATE", "WAM_FT", "HAND_STATE", "SIM_TRUTH", "SIM_EVENT")
+    periodic = (
+        Periodic("step", hz=500.0),
+        Periodic("publish_hand", hz=50.0),
+        Periodic("publish_truth", hz=50.0),
+    )
+
+    def start(self, now: int) -> None:
+        p = self.params
+        self.world = World(control_hz=self.periodic[0].hz, substeps=p.substeps, gui=p.gui)
+        limits = self.world.robot_limits
+        self.safety = Safety(SafetyLimits(
+            velocity_rad_s=limits.velocity_rad_s, torque_nm=limits.torque_nm,
+            torque_fault_factor=p.torque_fault_factor, watchdog_s=p.watchdog_s,
+            damping_nm_s=p.shorted_damping_factor * limits.torque_nm / limits.velocity_rad_s))
+        self.hand = BarrettHand(hand_params(self.world.description.hand))
+        self.commanded = np.zeros(7)
+        self.world.reset(p.scene, p.start_pose)
+
+    def stop(self, now: int) -> None:
+        self.world.close()
+
+    # --- hardware channels ----------------------------------------------------------------------
+
+    def on_wam_command(self, msg: msgs.wam_command_t, now: int) -> None:
+        torque = np.asarray(msg.torque)
+        self.safety.on_command(now, torque, msg.reset_fault)
+        if not msg.reset_fault:
+            self.commanded = torque
+
+    def on_hand_command(self, msg: msgs.hand_command_t, now: int) -> None:
+        self.hand.command(msg.mode, msg.value, msg.max_effort)
+
+    def step(self, now: int, dt: float) -> None:
+        q, qd = self.world.arm_state()
+        self.safety.check(now, qd)
+        motors = self.safety.motor_output(self.commanded, qd)
+        self.world.step(motors, self.hand)
+        q, qd = self.world.arm_state()
+        self.ctx.publish("WAM_STATE", self._wam_state(now, q, qd, motors.torque_nm))
+        self.ctx.publish("WAM_FT", self._wam_ft(now))
+
+    def publish_hand(self, now: int, dt: float) -> None:
+        reading = self.world.hand_state()
+        state = msgs.hand_state_t()
+        state.utime = now
+        state.spread = reading.spread_rad
+        state.inner = reading.inner_rad
+        state.outer = reading.outer_rad
+        state.breakaway = list(self.hand.breakaway)
+        state.pad_force = reading.pad_force_n
+        self.ctx.publish("HAND_STATE", state)
+
+    # --- simulation-only channels -----------------------------------------------------------------
+
+    def on_sim_control(self, msg: msgs.sim_control_t, now: int) -> None:
+        event = msgs.sim_event_t()
+        event.utime, event.request_id = now, msg.request_id
+        try:
+            self._apply(msg)
+            event.accepted = True
+        except SceneError as exc:
+            event.accepted, event.reason = False, str(exc)
+        self.ctx.publish("SIM_EVENT", event)
+
+    def publish_truth(self, now: int, dt: float) -> None:
+        truth = msgs.sim_truth_t()
+        truth.utime = now
+        for body in self.world.truth():
+            obj = msgs.sim_object_t()
+            obj.name, obj.type = body.name, body.type
+            obj.position, obj.orientation, obj.linear_velocity = body.position, body.orientation, body.velocity
+            obj.touching_hand, obj.touching_table = body.touching_hand, body.touching_table
+            truth.objects.append(obj)
+        truth.num_objects = len(truth.objects)
+        self.ctx.publish("SIM_TRUTH", truth)
+
+    def _apply(self, msg: msgs.sim_control_t) -> None:
+        pose = (np.asarray(msg.position), np.asarray(msg.orientation))
+        if msg.op == OP_RESET:
+            self.world.reset(msg.scene or self.params.scene, self.params.start_pose)
+            self.safety = Safety(self.safety.limits)
+            self.hand = BarrettHand(self.hand.params)
+            self.commanded = np.zeros(7)
+        elif msg.op == OP_SPAWN:
+            self.world.spawn(msg.name, msg.type, *pose)
+        elif msg.op == OP_REMOVE:
+            self.world.remove(msg.name)
+        elif msg.op == OP_PLACE:
+            self.world.place(msg.name, *pose)
+
+    # --- messages -------------------------------------------------------------------------------------
+
+    def _wam_state(self, now: int, q: np.ndarray, qd: np.ndarray, applied: np.ndarray) -> msgs.wam_state_t:
+        state = msgs.wam_state_t()
+        state.utime = now
+        state.position, state.velocity, state.torque = q.tolist(), qd.tolist(), applied.tolist()
+        state.safety, state.safety_reason = self.safety.state, self.safety.reason
+        return state
+
+    def _wam_ft(self, now: int) -> msgs.wam_ft_t:
+        force, torque = self.world.wrist_wrench()
+        noise = self.ctx.rng.normal(size=6) * self.params.ft_noise_n
+        ft = msgs.wam_ft_t()
+        ft.utime = now
+        ft.force = (force + noise[:3]).tolist()
+        ft.torque = (torque + 0.01 * noise[3:]).tolist()
+        return ft

@@ -1,0 +1,278 @@
+"""The emulator's physics: the robot and the scene in one PyBullet client.
+
+Everything the emulator service needs from PyBullet goes through here: stepping with joint torques
+and hand drives, reading the arm, the hand and the wrist wrench, and changing the scene. A change
+that is refused (unknown type, name taken, a pose below the table or inside another body) raises
+:class:`SceneError` and leaves the scene as it was.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet
+
+from ait.model_library import ModelLibraryError, load_object, load_scene
+from ait.model_library import pybullet_builder as builder
+from ait.robot import PybulletRobot, load_description, load_robot
+from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
+from ait.services.emulator.hand import BarrettHand, Drive, FingerReading, JointDrive
+from ait.services.emulator.safety import MotorOutput
+
+GRAVITY_M_S2 = 9.81
+PENETRATION_TOLERANCE_M = 0.002  # a new pose may touch other bodies, not sink into them
+WORKSPACE_HALF_WIDTH_M = 2.0  # far beyond the arm's reach: surely a mistake
+
+
+class SceneError(ValueError):
+    """A scene change that cannot be made; the message says why."""
+
+
+@dataclass(frozen=True)
+class ArmLimits:
+    velocity_rad_s: np.ndarray
+    torque_nm: np.ndarray
+
+
+@dataclass(frozen=True)
+class HandReading:
+    spread_rad: float
+    inner_rad: tuple[float, float, float]
+    outer_rad: tuple[float, float, float]
+    pad_force_n: tuple[float, float, float, float]  # palm, F1, F2, F3
+
+
+@dataclass(frozen=True)
+class BodyTruth:
+    name: str
+    type: str
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float, float]
+    velocity: tuple[float, float, float]
+    touching_hand: bool
+    touching_table: bool
+
+
+@dataclass
+class _Body:
+    type: str
+    id: int
+
+
+class World:
+    def __init__(self, control_hz: float, substeps: int, gui: bool = False):
+        self.description = load_description()
+        self.substeps = substeps
+        self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+        pybullet.setTimeStep(1.0 / (control_hz * substeps), physicsClientId=self.client)
+        pybullet.setGravity(0, 0, -GRAVITY_M_S2, physicsClientId=self.client)
+        self.robot: PybulletRobot = load_robot(self.client)
+        self.robot.disable_default_motors()
+        pybullet.enableJointForceTorqueSensor(self.robot.body, self.robot.ft_joint, True,
+                                              physicsClientId=self.client)
+        arm = self.description.arm
+        self.robot_limits = ArmLimits(arm.velocity_limits_rad_s, arm.motor_torque_limits_n_m)
+        self._tool_links = [self.robot.links[name] for name in _tool_link_names(self.robot)]
+        self._tool_masses = np.array([pybullet.getDynamicsInfo(self.robot.body, link, physicsClientId=self.client)[0]
+                                      for link in self._tool_links])
+        self._tool_mass = float(self._tool_masses.sum())
+        self._hand_links = frozenset(self._tool_links)
+        self._spread = [self.robot.joints[name] for name in SPREAD_JOINTS]
+        self._inner = [self.robot.joints[name] for name in INNER_JOINTS]
+        self._outer = [self.robot.joints[name] for name in OUTER_JOINTS]
+        self._bodies: dict[str, _Body] = {}
+
+    def close(self) -> None:
+        pybullet.disconnect(self.client)
+
+    # --- the robot ------------------------------------------------------------------------------------
+
+    def step(self, motors: MotorOutput, hand: BarrettHand) -> None:
+        """One control period: the arm's motors, the hand's drives, ``substeps`` physics steps."""
+        joints = self.robot.arm_joints
+        # a shorted motor is a velocity motor held at zero with the damping as its strength; an
+        # active one has that motor off and applies its torque
+        pybullet.setJointMotorControlArray(
+            self.robot.body, joints, pybullet.VELOCITY_CONTROL, targetVelocities=[0.0] * len(joints),
+            forces=np.abs(motors.torque_nm).tolist() if motors.shorted else [0.0] * len(joints),
+            physicsClientId=self.client)
+        if not motors.shorted:
+            pybullet.setJointMotorControlArray(self.robot.body, joints, pybullet.TORQUE_CONTROL,
+                                               forces=motors.torque_nm.tolist(), physicsClientId=self.client)
+        reading = self.hand_state()
+        loads = [state[3] for state in pybullet.getJointStates(self.robot.body, self._inner,
+                                                               physicsClientId=self.client)]
+        for finger in range(3):
+            inner, outer = hand.finger_drives(finger, FingerReading(
+                reading.inner_rad[finger], reading.outer_rad[finger], abs(loads[finger])))
+            self._drive(self._inner[finger], inner)
+            self._drive(self._outer[finger], outer)
+        spread = hand.spread_drive(reading.spread_rad)
+        for joint in self._spread:
+            self._drive(joint, spread)
+        for _ in range(self.substeps):
+            pybullet.stepSimulation(physicsClientId=self.client)
+
+    def arm_state(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.robot.read_arm()
+
+    def hand_state(self) -> HandReading:
+        angles = [s[0] for s in pybullet.getJointStates(self.robot.body, [self._spread[0], *self._inner, *self._outer],
+                                                        physicsClientId=self.client)]
+        return HandReading(spread_rad=angles[0], inner_rad=tuple(angles[1:4]), outer_rad=tuple(angles[4:7]),
+                           pad_force_n=tuple(self._contact_force(links) for links in self._pad_links()))
+
+    def wrist_wrench(self) -> tuple[np.ndarray, np.ndarray]:
+        """What the tool side exerts on the sensor beyond the hand's own weight (sensor frame): the
+        reading of an F/T driver that knows the hand's mass and centre of mass."""
+        reaction = np.array(pybullet.getJointState(self.robot.body, self.robot.ft_joint,
+                                                   physicsClientId=self.client)[2])
+        weight_force, weight_torque = self._tool_weight_in_sensor_frame()
+        return -reaction[:3] - weight_force, -reaction[3:] - weight_torque
+
+    def set_arm(self, q: np.ndarray) -> None:
+        self.robot.set_arm_positions(q)
+
+    # --- the scene -----------------------------------------------------------------------------------
+
+    def reset(self, scene_name: str, start_pose: str) -> None:
+        try:
+            scene = load_scene(scene_name)
+        except ModelLibraryError as exc:
+            raise SceneError(f"cannot load scene {scene_name!r}: {exc}") from None
+        poses = self.description.arm.poses_rad
+        pose = start_pose if start_pose in poses else scene.robot_start
+        for name in list(self._bodies):
+            self.remove(name)
+        self.set_arm(poses[pose])
+        self._reset_hand()
+        for placement in scene.instances:
+            self._bodies[placement.name] = _Body(placement.type_name, builder.spawn(
+                self.client, load_object(placement.type_name), placement.position, placement.orientation))
+
+    def spawn(self, name: str, type_name: str, position: np.ndarray, orientation: np.ndarray) -> None:
+        if name in self._bodies:
+            raise SceneError(f"an object named {name!r} is already in the scene")
+        try:
+            model = load_object(type_name)
+        except ModelLibraryError as exc:
+            raise SceneError(f"unknown object type {type_name!r}: {exc}") from None
+        self._check_pose(name, position)
+        body = builder.spawn(self.client, model, position, orientation)
+        self._refuse_if_overlapping(name, body, on_refusal=lambda: pybullet.removeBody(body, physicsClientId=self.client))
+        self._bodies[name] = _Body(type_name, body)
+
+    def remove(self, name: str) -> None:
+        body = self._body(name)
+        pybullet.removeBody(body.id, physicsClientId=self.client)
+        del self._bodies[name]
+
+    def place(self, name: str, position: np.ndarray, orientation: np.ndarray) -> None:
+        body = self._body(name)
+        self._check_pose(name, position)
+        old = builder.object_pose(self.client, body.id)
+        builder.place(self.client, body.id, position, orientation)
+        self._refuse_if_overlapping(name, body.id, on_refusal=lambda: builder.place(self.client, body.id, *old))
+
+    def truth(self) -> list[BodyTruth]:
+        touching_hand = self._touching(self.robot.body, self._hand_links)
+        table = [body.id for body in self._bodies.values() if body.type == "table"]
+        touching_table = {other for table_id in table for other in self._touching(table_id, None)}
+        out = []
+        for name, body in self._bodies.items():
+            position, orientation = builder.object_pose(self.client, body.id)
+            velocity = pybullet.getBaseVelocity(body.id, physicsClientId=self.client)[0]
+            out.append(BodyTruth(name, body.type, tuple(position), tuple(orientation), tuple(velocity),
+                                 body.id in touching_hand, body.id in touching_table))
+        return out
+
+    # --- internals -------------------------------------------------------------------------------------
+
+    def _body(self, name: str) -> _Body:
+        try:
+            return self._bodies[name]
+        except KeyError:
+            known = ", ".join(sorted(self._bodies)) or "none"
+            raise SceneError(f"no object named {name!r} in the scene (objects: {known})") from None
+
+    def _check_pose(self, name: str, position: np.ndarray) -> None:
+        if np.any(np.abs(position[:2]) > WORKSPACE_HALF_WIDTH_M) or not -0.5 < position[2] < 2.0:
+            raise SceneError(f"{name}: position {np.round(position, 3).tolist()} is far outside the workspace")
+
+    def _refuse_if_overlapping(self, name: str, body: int, on_refusal) -> None:
+        """A body may rest on others, not sink into them; the refusal undoes the change first."""
+        for other in [*(b.id for b in self._bodies.values() if b.id != body), self.robot.body]:
+            points = pybullet.getClosestPoints(body, other, 0.0, physicsClientId=self.client)
+            deepest = min((p[8] for p in points), default=0.0)
+            if deepest < -PENETRATION_TOLERANCE_M:
+                on_refusal()
+                raise SceneError(f"{name}: the pose puts it {-deepest * 1000:.0f} mm inside "
+                                 f"{self._name_of(other)}")
+
+    def _name_of(self, body: int) -> str:
+        if body == self.robot.body:
+            return "the robot"
+        return next(name for name, b in self._bodies.items() if b.id == body)
+
+    def _touching(self, body: int, links) -> set[int]:
+        """Bodies in contact with ``body`` (with its ``links`` only, when given)."""
+        return {p[2] for p in pybullet.getContactPoints(bodyA=body, physicsClientId=self.client)
+                if p[2] != body and (links is None or p[3] in links)}
+
+    def _pad_links(self):
+        return [(self.robot.palm_link,), *self.robot.finger_links]
+
+    def _contact_force(self, links) -> float:
+        """Normal force (N) that bodies other than the robot press on these links with."""
+        return float(sum(p[9] for link in links
+                         for p in pybullet.getContactPoints(bodyA=self.robot.body, linkIndexA=link,
+                                                            physicsClientId=self.client)
+                         if p[2] != self.robot.body))
+
+    def _drive(self, joint: int, drive: JointDrive) -> None:
+        if drive.kind == Drive.POSITION:
+            pybullet.setJointMotorControl2(self.robot.body, joint, pybullet.POSITION_CONTROL,
+                                           targetPosition=drive.target, force=drive.max_torque_nm,
+                                           physicsClientId=self.client)
+        else:
+            pybullet.setJointMotorControl2(self.robot.body, joint, pybullet.VELOCITY_CONTROL,
+                                           targetVelocity=drive.target, force=drive.max_torque_nm,
+                                           physicsClientId=self.client)
+
+    def _reset_hand(self) -> None:
+        for joint in (*self._spread, *self._inner, *self._outer):
+            pybullet.resetJointState(self.robot.body, joint, 0.0, 0.0, physicsClientId=self.client)
+
+    def _tool_weight_in_sensor_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """The static wrench the tool's own weight puts on the sensor, about the sensor origin:
+        its whole mass at its centre of mass."""
+        body, client = self.robot.body, self.client
+        sensor = pybullet.getLinkState(body, self.robot.ft_joint, computeForwardKinematics=True,
+                                       physicsClientId=client)
+        centres = np.array([state[0] for state in pybullet.getLinkStates(
+            body, self._tool_links, computeForwardKinematics=True, physicsClientId=client)])
+        centre = self._tool_masses @ centres / self._tool_mass
+        weight = np.array([0.0, 0.0, -GRAVITY_M_S2 * self._tool_mass])
+        to_sensor = _rotation(sensor[5]).T
+        return to_sensor @ weight, to_sensor @ np.cross(centre - np.array(sensor[4]), weight)
+
+
+def _tool_link_names(robot: PybulletRobot) -> list[str]:
+    """The sensor and every link beyond it: the tool side of the wrist."""
+    infos = [pybullet.getJointInfo(robot.body, i, physicsClientId=robot.client)
+             for i in range(pybullet.getNumJoints(robot.body, physicsClientId=robot.client))]
+    parent = {info[12].decode(): info[16] for info in infos}
+    name_of = {info[0]: info[12].decode() for info in infos}
+    sensor = robot.ft_joint
+
+    def beyond_sensor(index: int) -> bool:
+        while index != -1:
+            if index == sensor:
+                return True
+            index = parent[name_of[index]]
+        return False
+
+    return [name for index, name in name_of.items() if beyond_sensor(index)]
+
+
+def _rotation(quaternion) -> np.ndarray:
+    return np.array(pybullet.getMatrixFromQuaternion(quaternion)).reshape(3, 3)
