@@ -90,8 +90,10 @@ class ServiceHost:
     # --- called by runners -----------------------------------------------------------------
 
     def start(self, now: int) -> None:
+        """Starts the service; a service that cannot start raises (its process exits, and the
+        launcher's restart policy decides what next), unlike one whose handler fails later."""
         self._started_us = self._last_heartbeat_us = now
-        self._guarded(("start",), now, self.service.start, now)
+        self.service.start(now)
         if self.state == msgs.heartbeat_t.STATE_STARTING:
             self.state = msgs.heartbeat_t.STATE_RUNNING
 
