@@ -19,5 +19,7 @@ RUN python -c "from pathlib import Path; from ait.tools.msggen import generate_p
  && diff -r --exclude=__pycache__ /tmp/msgs/msgs ait/msgs \
  && rm -rf /tmp/msgs
 
+# the model library is data beside the code, not installed with it
+ENV AIT_MODEL_LIBRARY=/src/model_library
 WORKDIR /rig
 CMD ["ait", "--help"]

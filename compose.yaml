@@ -10,7 +10,6 @@
 #
 # Services that later issues add, each `command: ["ait", "run", NAME]` with a heartbeat
 # healthcheck like monitor's:
-#   emulator    PyBullet WAM + BarrettHand + F/T + scene, the hardware stand-in
 #   camera      RGB-D camera on the robot's neck
 #   subject     simulated BCI user
 #   decoder     BCI decoder (OLE or Kalman) to 4-D commands
@@ -40,6 +39,17 @@ services:
     command: ["ait", "record", "--dir", "logs", "--", "--quiet"]
     volumes:
       - ./logs:/rig/logs
+
+  emulator:
+    <<: *service
+    # the hardware stand-in; a WAM / BarrettHand driver serving the same channels replaces it
+    command: ["ait", "run", "emulator"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "emulator", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 10s
+      retries: 3
 
   monitor:
     <<: *service

@@ -147,7 +147,7 @@ class World:
         self._reset_hand()
         for placement in scene.instances:
             self._bodies[placement.name] = _Body(placement.type_name, builder.spawn(
-                self.client, load_object(placement.type_name), placement.position, placement.orientation))
+                self.client, load_object(placement.type_name), placement.position_m, placement.orientation))
 
     def spawn(self, name: str, type_name: str, position: np.ndarray, orientation: np.ndarray) -> None:
         if name in self._bodies:

@@ -1,0 +1,25 @@
+# Shared by the ARAT wooden cubes; each size adds its geometry, its mass and the preshape and squeeze
+# that suit it. The frame is the cube's centre, so one set of grasps serves every size: top-down, and
+# a pinch from the side (F1 facing F2, F3 above), each from all four sides, since perception cannot
+# tell the faces of a cube apart.
+center_of_mass_m: [0.0, 0.0, 0.0]
+friction: {lateral: 0.5, rolling: 0.001, spinning: 0.001}
+restitution: 0.2
+rgba: [0.80, 0.62, 0.40, 1.0]
+fixed: false
+symmetry: {yaw_period_rad: 1.5707963, any_face_up: true}
+grasps:
+  - &top
+    name: top
+    position_m: [0.0, 0.0, 0.0]
+    orientation: [1.0, 0.0, 0.0, 0.0]  # palm down, fingers closing along y
+    approach: [0.0, 0.0, -1.0]
+    yaw_copies: 4
+    launch_distance_m: 0.15
+    cone: {half_angle_rad: 0.5, radius_m: 0.03}
+  - <<: *top
+    name: side
+    orientation: [0.5, 0.5, 0.5, 0.5]  # palm facing +x, F1 and F2 closing along y, F3 on top
+    approach: [1.0, 0.0, 0.0]
+compliance:
+  grasp: {reference_force_n: [0.0, 0.0, 0.0], deadband_n: 4.0, gain_scale: 1.0}

@@ -1,0 +1,28 @@
+description: ARAT ball, 7.5 cm, solid hardwood (650 kg/m^3); it rolls away when pushed
+geometry:
+  - {shape: sphere, radius_m: 0.0375}
+mass_kg: 0.1436
+center_of_mass_m: [0.0, 0.0, 0.0]
+friction: {lateral: 0.5, rolling: 0.0001, spinning: 0.0001}
+restitution: 0.4
+rgba: [0.55, 0.33, 0.18, 1.0]
+fixed: false
+symmetry: {yaw_period_rad: 0.0, any_face_up: true}
+grasps:
+  - &top
+    name: top
+    position_m: [0.0, 0.0, 0.0]
+    orientation: [1.0, 0.0, 0.0, 0.0]  # palm down
+    approach: [0.0, 0.0, -1.0]
+    yaw_copies: 4
+    launch_distance_m: 0.15
+    cone: {half_angle_rad: 0.5, radius_m: 0.025}
+    preshape: {f1_rad: 0.4, f2_rad: 0.4, f3_rad: 0.4, spread_rad: 1.0471976}  # fingers 120 degrees apart
+    squeeze: 0.5
+  - <<: *top
+    name: side
+    orientation: [0.5, 0.5, 0.5, 0.5]  # palm facing +x, F3 on top
+    approach: [1.0, 0.0, 0.0]
+    yaw_copies: 8
+compliance:
+  grasp: {reference_force_n: [0.0, 0.0, 0.0], deadband_n: 3.0, gain_scale: 1.0}
