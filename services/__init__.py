@@ -7,6 +7,7 @@ Installed as ``ait.services``; each service is a module or package here whose cl
 import importlib
 
 REGISTRY: dict[str, str] = {
+    "camera": "ait.services.camera:Camera",
     "emulator": "ait.services.emulator:Emulator",
     "monitor": "ait.services.monitor:Monitor",
 }

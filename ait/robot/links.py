@@ -15,8 +15,9 @@ wrench about the child link's centre of mass. The hand frame (``bh_palm``) is on
 face turned by ``mount_yaw_rad`` about z, with z out of the palm and y toward F3; ``grasp_frame`` is
 the hand frame moved ``grasp_height_m`` along z. Each finger: a knuckle on the palm (turned by the spread
 joint for F1 and F2, fixed for the thumb F3) with x from the spread axis to the inner joint and z
-along the palm normal; the inner and outer links have z along the finger and x away from the palm
-centre, and close (positive angles) about -y, toward the palm centre. The outer link's fixed
+along the palm normal; the inner and outer links have z along the finger, and close (positive
+angles) about -y, toward the palm centre; at zero the fingers lie flat in the palm's plane, as
+Barrett's kinematics has them (the 0..140 deg range then ends with the fingers over the palm). The outer link's fixed
 pre-bend is in its joint origin, so its angle counts from the pre-bent pose.
 """
 
@@ -135,8 +136,10 @@ def _finger_links(desc: RobotDescription, n: int) -> Iterator[Link]:
         knuckle_joint = Joint(f"bh_f{n}_knuckle_joint", PALM_LINK, knuckle2palm)
     yield _solid_link(knuckle, knuckle_joint, geometry.knuckle_mass_kg,
                       (Box(geometry.knuckle_box_m, (geometry.knuckle_radius_m, 0.0, 0.0)),), "hand")
-    yield _solid_link(inner, Joint(INNER_JOINTS[n - 1], knuckle, translation((geometry.knuckle_radius_m, 0.0, 0.0)),
-                                   _CLOSING_AXIS, hand.inner),
+    # open (0), a finger lies flat in the palm's plane, pointing away from it (Barrett's kinematics):
+    # closing turns it up past the palm normal, and at 140 deg the inner links meet over the palm
+    flat = translation((geometry.knuckle_radius_m, 0.0, 0.0)) @ rotation_y(np.pi / 2)
+    yield _solid_link(inner, Joint(INNER_JOINTS[n - 1], knuckle, flat, _CLOSING_AXIS, hand.inner),
                       geometry.inner_mass_kg, (_phalanx(geometry, geometry.inner_length_m),), "hand")
     prebend = translation((0.0, 0.0, geometry.inner_length_m)) @ rotation_y(-geometry.outer_prebend_rad)
     yield _solid_link(outer, Joint(OUTER_JOINTS[n - 1], inner, prebend, _CLOSING_AXIS, hand.outer),

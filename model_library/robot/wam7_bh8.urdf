@@ -478,7 +478,7 @@
   <joint name="bh_f1_inner" type="revolute">
     <parent link="bh_f1_knuckle" />
     <child link="bh_f1_inner_link" />
-    <origin xyz="0.05 0 0" rpy="0 0 0" />
+    <origin xyz="0.05 0 0" rpy="0 1.570796327 0" />
     <axis xyz="0 -1 0" />
     <limit lower="0" upper="2.443" velocity="2.4" effort="2" />
   </joint>
@@ -499,7 +499,7 @@
   <joint name="bh_f2_inner" type="revolute">
     <parent link="bh_f2_knuckle" />
     <child link="bh_f2_inner_link" />
-    <origin xyz="0.05 0 0" rpy="0 0 0" />
+    <origin xyz="0.05 0 0" rpy="0 1.570796327 0" />
     <axis xyz="0 -1 0" />
     <limit lower="0" upper="2.443" velocity="2.4" effort="2" />
   </joint>
@@ -518,7 +518,7 @@
   <joint name="bh_f3_inner" type="revolute">
     <parent link="bh_f3_knuckle" />
     <child link="bh_f3_inner_link" />
-    <origin xyz="0.05 0 0" rpy="0 0 0" />
+    <origin xyz="0.05 0 0" rpy="0 1.570796327 0" />
     <axis xyz="0 -1 0" />
     <limit lower="0" upper="2.443" velocity="2.4" effort="2" />
   </joint>

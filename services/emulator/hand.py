@@ -94,8 +94,9 @@ class BarrettHand:
             self.breakaway[finger] = False
         coupled = JointDrive(Drive.POSITION, min(reading.inner_rad * p.coupling, p.outer_max_rad), p.hold_torque_nm)
         if self.breakaway[finger]:
-            # the clutch slipped: the inner link stays, the motor's travel goes to the outer link
-            inner = JointDrive(Drive.VELOCITY, 0.0, p.hold_torque_nm)
+            # the clutch slipped: the motor's travel goes to the outer link, and the inner link stays
+            # pressed on the object with the torque the slipping clutch still passes on
+            inner = JointDrive(Drive.VELOCITY, speed, p.breakaway_fraction * p.finger_torque_nm)
             outer_speed = speed * p.coupling if reading.outer_rad < p.outer_max_rad else 0.0
             return inner, JointDrive(Drive.VELOCITY, outer_speed, torque)
         if speed == 0.0:

@@ -80,9 +80,9 @@ def test_the_model_s_gravity_torques_equal_pybullet_inverse_dynamics(desc, robot
         np.testing.assert_allclose(simulated[:7], gravity_torques(desc, q), atol=1e-6)
 
 
-def test_closed_fingers_overlap_the_palm_without_contact(desc, robot):
-    """Fully closed, the primitive fingers reach into the palm box: only the collision filter keeps
-    the palm from pushing them."""
+def test_closed_fingers_stay_clear_of_the_palm(desc, robot):
+    """Fully closed, the fingers curl over the palm without reaching into it, and nothing of the
+    hand touches the arm."""
     for name in INNER_JOINTS:
         pybullet.resetJointState(robot.body, robot.joints[name], desc.hand.inner.upper_rad,
                                  physicsClientId=robot.client)
@@ -90,7 +90,7 @@ def test_closed_fingers_overlap_the_palm_without_contact(desc, robot):
     inner_links = [inner for inner, _ in robot.finger_links]
     overlap = [pybullet.getClosestPoints(robot.body, robot.body, 0.0, linkIndexA=link, linkIndexB=robot.palm_link,
                                          physicsClientId=robot.client) for link in inner_links]
-    assert all(points and points[0][8] < 0 for points in overlap)
+    assert not any(point[8] < 0 for points in overlap for point in points)
     contacts = pybullet.getContactPoints(robot.body, robot.body, physicsClientId=robot.client)
     touching = {link for contact in contacts for link in contact[3:5]}
     assert not touching & {-1, *robot.arm_joints, robot.palm_link}  # base, arm links (a link's index is its joint's)

@@ -28,21 +28,26 @@ class Rig:
         return next(o for o in self.last("SIM_TRUTH").objects if o.name == name)
 
 
+def build_rig(params: EmulatorParams = EmulatorParams(), *others) -> Rig:
+    """The emulator and ``others`` in lockstep, started; close it with ``rig.sim.close()``."""
+    sim = Lockstep(seed=1)
+    emulator = sim.add(Emulator, params)
+    extra = [sim.add(other) for other in others]
+    rig = Rig(sim, emulator)
+    rig.others = extra
+    sim.start()
+    return rig
+
+
 @pytest.fixture
 def rig_with():
-    """Builds the emulator (and more services) in lockstep: rig_with(EmulatorParams(...), Other, ...)."""
-    sims = []
+    """rig_with(EmulatorParams(...), Other, ...) builds a rig, closed after the test."""
+    rigs = []
 
-    def build(params: EmulatorParams = EmulatorParams(), *others) -> Rig:
-        sim = Lockstep(seed=1)
-        emulator = sim.add(Emulator, params)
-        extra = [sim.add(other) for other in others]
-        sims.append(sim)
-        rig = Rig(sim, emulator)
-        rig.others = extra
-        sim.start()
-        return rig
+    def build(*args) -> Rig:
+        rigs.append(build_rig(*args))
+        return rigs[-1]
 
     yield build
-    for sim in sims:
-        sim.close()
+    for rig in rigs:
+        rig.sim.close()

@@ -37,7 +37,7 @@ def test_gravity_compensation_from_the_model_holds_the_pose_and_zero_torque_lets
     rig = rig_with(NEUTRAL, JointHold)
     hold = rig.others[0]
     hold.target = DESCRIPTION.arm.neutral_rad  # settle (the arm sank a little before the first command)
-    rig.sim.run_for(0.5)
+    rig.sim.run_for(1.5)
     hold.target = None  # gravity compensation alone from here on
     start = grasp_position(rig.last("WAM_STATE"))
     rig.sim.run_for(2.0)

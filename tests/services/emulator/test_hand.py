@@ -24,7 +24,8 @@ def test_a_blocked_inner_link_slips_the_clutch_and_the_outer_link_closes_alone()
     hand = closing_hand()
     inner, outer = hand.finger_drives(1, BLOCKED)
     assert hand.breakaway == [False, True, False]
-    assert inner == JointDrive(Drive.VELOCITY, 0.0, P.hold_torque_nm)
+    # the inner link keeps pressing with the clutch's slip torque; the outer link closes alone
+    assert inner == JointDrive(Drive.VELOCITY, 2.0, P.breakaway_fraction * P.finger_torque_nm)
     assert outer == JointDrive(Drive.VELOCITY, pytest.approx(2.0 / 3.0), P.finger_torque_nm)
     # it stays broken away while closing, even once the inner load drops
     hand.finger_drives(1, FREE)

@@ -1,0 +1,126 @@
+"""The camera's copy of the scene: the robot and the objects in a PyBullet client of its own, posed
+from the latest readings and rendered with the tiny renderer.
+
+The copy never simulates: before each frame the joints and the objects are put where the readings
+say they are, so it shows what is, not what physics of its own would make of it. It takes plain
+arrays and tuples, so it can be driven and tested without the bus. An object with several links
+(a door) shows its links at zero angles: SIM_TRUTH carries only the object frame.
+"""
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import pybullet
+
+from ait.model_library import ModelLibraryError, load_object
+from ait.model_library import pybullet_builder as builder
+from ait.robot import load_robot
+from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
+from ait.services.camera.optics import (Intrinsics, depth_from_buffer, opengl_projection_matrix,
+                                        opengl_view_matrix)
+
+
+class ObjectPose(NamedTuple):
+    """One object as SIM_TRUTH reports it: its type and its object frame in the world frame."""
+
+    name: str
+    type: str
+    position_m: Sequence[float]
+    orientation: Sequence[float]  # unit quaternion (x, y, z, w)
+
+
+@dataclass(frozen=True)
+class HandAngles:
+    spread_rad: float
+    inner_rad: Sequence[float]  # F1, F2, F3
+    outer_rad: Sequence[float]
+
+
+OPEN_HAND = HandAngles(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """An object the copy cannot build; it stays out of the picture while its type stays the same."""
+
+    name: str
+    type: str
+    reason: str
+
+
+@dataclass(frozen=True)
+class Picture:
+    depth_m: np.ndarray  # (height, width), along the optical axis; 0 where nothing is in view
+    rgb: np.ndarray  # (height, width, 3) uint8
+
+
+@dataclass(frozen=True)
+class _Body:
+    type: str
+    id: int
+
+
+class Mirror:
+    """The scene as one fixed camera sees it. ``bodies`` holds the objects shown by name,
+    ``refused`` the type of each object that cannot be shown."""
+
+    def __init__(self, intrinsics: Intrinsics, camera2world: np.ndarray, near_m: float, far_m: float):
+        self.intrinsics = intrinsics
+        self.near_m, self.far_m = near_m, far_m
+        self._view_matrix = opengl_view_matrix(camera2world)
+        self._projection_matrix = opengl_projection_matrix(intrinsics, near_m, far_m)
+        self.client = pybullet.connect(pybullet.DIRECT)
+        self.robot = load_robot(self.client)
+        hand = (*SPREAD_JOINTS, *INNER_JOINTS, *OUTER_JOINTS)
+        self._joints = (*self.robot.arm_joints, *(self.robot.joints[name] for name in hand))
+        self.bodies: dict[str, _Body] = {}
+        self.refused: dict[str, str] = {}
+
+    def close(self) -> None:
+        pybullet.disconnect(self.client)
+
+    def pose_robot(self, arm_rad: Sequence[float], hand: HandAngles) -> None:
+        """Puts J1..J7 and the fingers at the measured angles (F1 and F2 share the spread)."""
+        angles = (*arm_rad, hand.spread_rad, hand.spread_rad, *hand.inner_rad, *hand.outer_rad)
+        for joint, angle in zip(self._joints, angles, strict=True):
+            pybullet.resetJointState(self.robot.body, joint, float(angle), 0.0, physicsClientId=self.client)
+
+    def pose_objects(self, objects: Iterable[ObjectPose]) -> list[Refusal]:
+        """Makes the objects those reported, at their poses: builds new ones by type, removes those no
+        longer reported (or reported with another type). Returns the objects newly refused."""
+        reported = {obj.name: obj for obj in objects}
+        for name, body in list(self.bodies.items()):
+            if name not in reported or reported[name].type != body.type:
+                pybullet.removeBody(body.id, physicsClientId=self.client)
+                del self.bodies[name]
+        self.refused = {name: type_name for name, type_name in self.refused.items()
+                        if name in reported and reported[name].type == type_name}
+        refusals = []
+        for obj in reported.values():
+            if obj.name in self.refused:
+                continue
+            if obj.name in self.bodies:
+                builder.place(self.client, self.bodies[obj.name].id, obj.position_m, obj.orientation)
+                continue
+            try:
+                model = load_object(obj.type)
+            except ModelLibraryError as exc:
+                self.refused[obj.name] = obj.type
+                refusals.append(Refusal(obj.name, obj.type, str(exc)))
+                continue
+            self.bodies[obj.name] = _Body(obj.type, builder.spawn(self.client, model, obj.position_m,
+                                                                  obj.orientation))
+        return refusals
+
+    def render(self) -> Picture:
+        k = self.intrinsics
+        _, _, rgba, buffer, _ = pybullet.getCameraImage(
+            k.width, k.height, self._view_matrix, self._projection_matrix, renderer=pybullet.ER_TINY_RENDERER,
+            flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+        buffer = np.reshape(buffer, (k.height, k.width))
+        in_view = buffer < 1.0  # the far plane, where the buffer was cleared: nothing there
+        depth_m = np.where(in_view, depth_from_buffer(buffer, self.near_m, self.far_m), 0.0)
+        rgb = np.ascontiguousarray(np.reshape(np.asarray(rgba, np.uint8), (k.height, k.width, 4))[:, :, :3])
+        return Picture(depth_m, rgb)
