@@ -79,6 +79,8 @@ class World:
         self._spread = [self.robot.joints[name] for name in SPREAD_JOINTS]
         self._inner = [self.robot.joints[name] for name in INNER_JOINTS]
         self._outer = [self.robot.joints[name] for name in OUTER_JOINTS]
+        self._hand_joints = [self._spread[0], *self._inner, *self._outer]  # the order hand readings use
+        self._arm_joints = self.robot.arm_joints
         self._bodies: dict[str, _Body] = {}
 
     def close(self) -> None:
@@ -88,7 +90,7 @@ class World:
 
     def step(self, motors: MotorOutput, hand: BarrettHand) -> None:
         """One control period: the arm's motors, the hand's drives, ``substeps`` physics steps."""
-        joints = self.robot.arm_joints
+        joints = self._arm_joints
         # a shorted motor is a velocity motor held at zero with the damping as its strength; an
         # active one has that motor off and applies its torque
         pybullet.setJointMotorControlArray(
@@ -98,15 +100,14 @@ class World:
         if not motors.shorted:
             pybullet.setJointMotorControlArray(self.robot.body, joints, pybullet.TORQUE_CONTROL,
                                                forces=motors.torque_nm.tolist(), physicsClientId=self.client)
-        reading = self.hand_state()
-        loads = [state[3] for state in pybullet.getJointStates(self.robot.body, self._inner,
-                                                               physicsClientId=self.client)]
+        states = pybullet.getJointStates(self.robot.body, self._hand_joints, physicsClientId=self.client)
+        spread_rad, inner, outer = states[0][0], states[1:4], states[4:7]
         for finger in range(3):
-            inner, outer = hand.finger_drives(finger, FingerReading(
-                reading.inner_rad[finger], reading.outer_rad[finger], abs(loads[finger])))
-            self._drive(self._inner[finger], inner)
-            self._drive(self._outer[finger], outer)
-        spread = hand.spread_drive(reading.spread_rad)
+            inner_drive, outer_drive = hand.finger_drives(finger, FingerReading(
+                inner[finger][0], outer[finger][0], abs(inner[finger][3])))
+            self._drive(self._inner[finger], inner_drive)
+            self._drive(self._outer[finger], outer_drive)
+        spread = hand.spread_drive(spread_rad)
         for joint in self._spread:
             self._drive(joint, spread)
         for _ in range(self.substeps):
@@ -116,7 +117,7 @@ class World:
         return self.robot.read_arm()
 
     def hand_state(self) -> HandReading:
-        angles = [s[0] for s in pybullet.getJointStates(self.robot.body, [self._spread[0], *self._inner, *self._outer],
+        angles = [s[0] for s in pybullet.getJointStates(self.robot.body, self._hand_joints,
                                                         physicsClientId=self.client)]
         return HandReading(spread_rad=angles[0], inner_rad=tuple(angles[1:4]), outer_rad=tuple(angles[4:7]),
                            pad_force_n=tuple(self._contact_force(links) for links in self._pad_links()))
@@ -253,7 +254,9 @@ class World:
         centre = self._tool_masses @ centres / self._tool_mass
         weight = np.array([0.0, 0.0, -GRAVITY_M_S2 * self._tool_mass])
         to_sensor = _rotation(sensor[5]).T
-        return to_sensor @ weight, to_sensor @ np.cross(centre - np.array(sensor[4]), weight)
+        lever = centre - np.array(sensor[4])
+        torque = np.array([lever[1] * weight[2], -lever[0] * weight[2], 0.0])  # lever x weight, weight along z
+        return to_sensor @ weight, to_sensor @ torque
 
 
 def _tool_link_names(robot: PybulletRobot) -> list[str]:
