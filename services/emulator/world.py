@@ -6,6 +6,7 @@ that is refused (unknown type, name taken, a pose below the table or inside anot
 :class:`SceneError` and leaves the scene as it was.
 """
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,6 +63,9 @@ class World:
     def __init__(self, control_hz: float, substeps: int, gui: bool = False):
         self.description = load_description()
         self.substeps = substeps
+        if gui and not os.environ.get("DISPLAY"):
+            # PyBullet's GUI exits the whole process when it finds no X server
+            raise RuntimeError("gui=true needs a display, and DISPLAY is not set")
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         pybullet.setTimeStep(1.0 / (control_hz * substeps), physicsClientId=self.client)
         pybullet.setGravity(0, 0, -GRAVITY_M_S2, physicsClientId=self.client)

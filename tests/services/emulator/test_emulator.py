@@ -8,6 +8,8 @@ import pytest
 
 from ait import msgs
 from ait.robot import grasp_pose, load_description
+from ait.runtime import Lockstep
+from ait.services.emulator import Emulator
 from ait.services.emulator.safety import ACTIVE, FAULT_TIMEOUT, FAULT_VELOCITY, IDLE
 from ait.services.emulator.service import EmulatorParams
 from tests.fixtures.services import JointHold
@@ -112,3 +114,11 @@ def test_bad_commands_are_refused_counted_and_move_nothing(rig_with):
     assert np.linalg.norm(grasp_position(rig.last("WAM_STATE")) - before) < 0.002
     assert rig.last("WAM_STATE").safety == ACTIVE
     assert max(rig.last("HAND_STATE").inner) < 0.01
+
+
+def test_the_gui_without_a_display_is_refused_at_start(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with Lockstep() as sim:
+        sim.add(Emulator, EmulatorParams(gui=True))
+        with pytest.raises(RuntimeError, match="needs a display"):
+            sim.start()
