@@ -10,7 +10,6 @@
 #
 # Services that later issues add, each `command: ["ait", "run", NAME]` with a heartbeat
 # healthcheck like monitor's:
-#   camera      RGB-D camera on the robot's neck
 #   subject     simulated BCI user
 #   decoder     BCI decoder (OLE or Kalman) to 4-D commands
 #   teleop      keyboard / gamepad / scripted input instead of a BCI
@@ -46,6 +45,17 @@ services:
     command: ["ait", "run", "emulator"]
     healthcheck:
       test: ["CMD", "ait", "health", "emulator", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 10s
+      retries: 3
+
+  camera:
+    <<: *service
+    # renders the scene the emulator reports; a camera driver serving CAMERA_RGBD replaces it
+    command: ["ait", "run", "camera"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "camera", "--timeout-s", "3"]
       interval: 10s
       timeout: 5s
       start_period: 10s

@@ -57,6 +57,11 @@ class ServiceContext:
     def set_state(self, state: int, detail: str = "") -> None:
         self._host.state, self._host.detail = state, detail
 
+    def perf_counter(self) -> float:
+        """Seconds on a monotonic wall clock, for a service to time its own work; always 0.0 in
+        lockstep, whose output must not depend on the machine."""
+        return time.perf_counter() if self._host.measures_wall_time else 0.0
+
 
 class ServiceHost:
     def __init__(self, service_cls: type[Service], params, *, publish_bytes: Callable[[str, bytes], None],
@@ -66,7 +71,7 @@ class ServiceHost:
         self.log = logging.getLogger(f"ait.{self.name}")
         self._publish_bytes = publish_bytes
         self._pid = pid
-        self._measure = measure_wall_time
+        self.measures_wall_time = measure_wall_time
         self._outputs = frozenset(service_cls.outputs)
         self._inputs = {i.channel: (contract_channel(i.channel).type, i.handler) for i in service_cls.inputs}
         self._throttled = ThrottledLog(self.log)
@@ -163,9 +168,9 @@ class ServiceHost:
 
     def _task_runner(self, method: Callable, stats: TaskStats) -> Callable[[int, float, float], None]:
         def run(now: int, dt: float, lateness_s: float) -> None:
-            started = time.perf_counter() if self._measure else 0.0
+            started = time.perf_counter() if self.measures_wall_time else 0.0
             self._guarded(("task", stats.name), now, method, now, dt)
-            stats.record(lateness_s, time.perf_counter() - started if self._measure else None)
+            stats.record(lateness_s, time.perf_counter() - started if self.measures_wall_time else None)
         return run
 
     def _guarded(self, key: tuple, now: int, fn: Callable, *args) -> None:

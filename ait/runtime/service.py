@@ -15,8 +15,8 @@ the method that handles it), the channels it writes and its periodic tasks::
 
 The runtime (real time or lockstep) reads those declarations, decodes and validates messages before
 handlers see them, and passes time in. Services reach the outside only through ``self.ctx``:
-``publish``, a seeded ``rng``, a ``log``, ``metrics`` for the heartbeat and ``set_state``. They never
-import ``lcm`` or read the system clock.
+``publish``, a seeded ``rng``, a ``log``, ``metrics`` for the heartbeat, ``set_state`` and
+``perf_counter`` to time their own work. They never import ``lcm`` or read the system clock.
 """
 
 import logging
@@ -71,6 +71,8 @@ class Context(Protocol):
     def publish(self, channel: str, msg) -> None: ...
 
     def set_state(self, state: int, detail: str = "") -> None: ...
+
+    def perf_counter(self) -> float: ...
 
 
 @dataclass(frozen=True)

@@ -88,8 +88,8 @@ class Mirror:
             pybullet.resetJointState(self.robot.body, joint, float(angle), 0.0, physicsClientId=self.client)
 
     def pose_objects(self, objects: Iterable[ObjectPose]) -> list[Refusal]:
-        """Makes the objects those reported, at their poses: builds new ones by type, removes those no
-        longer reported (or reported with another type). Returns the objects newly refused."""
+        """Makes the copy's objects those reported, at their poses: builds new ones by type, removes
+        those no longer reported (or reported with another type). Returns the objects newly refused."""
         reported = {obj.name: obj for obj in objects}
         for name, body in list(self.bodies.items()):
             if name not in reported or reported[name].type != body.type:
@@ -99,22 +99,25 @@ class Mirror:
                         if name in reported and reported[name].type == type_name}
         refusals = []
         for obj in reported.values():
-            if obj.name in self.refused:
-                continue
             if obj.name in self.bodies:
                 builder.place(self.client, self.bodies[obj.name].id, obj.position_m, obj.orientation)
-                continue
-            try:
-                model = load_object(obj.type)
-            except ModelLibraryError as exc:
-                self.refused[obj.name] = obj.type
-                refusals.append(Refusal(obj.name, obj.type, str(exc)))
-                continue
-            self.bodies[obj.name] = _Body(obj.type, builder.spawn(self.client, model, obj.position_m,
-                                                                  obj.orientation))
+            elif obj.name not in self.refused and (refusal := self._build(obj)):
+                refusals.append(refusal)
         return refusals
 
+    def _build(self, obj: ObjectPose) -> Refusal | None:
+        """Builds a newly reported object, or refuses it once when its type is unknown."""
+        try:
+            model = load_object(obj.type)
+        except ModelLibraryError as exc:
+            self.refused[obj.name] = obj.type
+            return Refusal(obj.name, obj.type, str(exc))
+        self.bodies[obj.name] = _Body(obj.type, builder.spawn(self.client, model, obj.position_m, obj.orientation))
+        return None
+
     def render(self) -> Picture:
+        """What the camera sees; where nothing was drawn (the far plane) the depth is 0, as from a
+        sensor that gets no return."""
         k = self.intrinsics
         _, _, rgba, buffer, _ = pybullet.getCameraImage(
             k.width, k.height, self._view_matrix, self._projection_matrix, renderer=pybullet.ER_TINY_RENDERER,

@@ -28,7 +28,7 @@ MAX_DEPTH_UNITS = np.iinfo(np.uint16).max
 class CameraParams:
     width_px: int = param(320, "image width: 320 (with a height of 240) or 640 (with 480)")
     height_px: int = param(240, "image height: 240 or 480")
-    vertical_fov_rad: float = param(math.radians(43.0), "vertical field of view (a Kinect's is 43 deg)")
+    vertical_fov_rad: float = param(0.75, "vertical field of view (a Kinect's: 43 deg)")
     camera_position_m: tuple[float, float, float] = param(
         (-0.25, -0.25, 1.2), "optical centre, world frame: on the neck, above and behind the arm")
     look_at_m: tuple[float, float, float] = param(

@@ -9,7 +9,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ait import msgs
-from ait.model_library import load_scene
+from ait.model_library import Placement, load_scene
 from ait.robot import load_description
 from ait.runtime import Lockstep
 from ait.services.camera import Camera
@@ -53,12 +53,10 @@ class Frame:
         with np.errstate(divide="ignore"):
             return np.where(self.rays[..., 2] < 0, -self.position[2] / self.rays[..., 2], np.inf)
 
-    def project(self, point) -> tuple[int, int]:
-        """(row, column) of the pixel that sees a world point."""
-        in_camera = Rotation.from_quat(self.msg.orientation).inv().apply(np.subtract(point, self.position))
-        u = self.msg.fx * in_camera[0] / in_camera[2] + self.msg.cx
-        v = self.msg.fy * in_camera[1] / in_camera[2] + self.msg.cy
-        return round(v), round(u)
+    def project(self, point) -> tuple[int, int, float]:
+        """(row, column) of the pixel that sees a world point, and the point's depth."""
+        x, y, z = Rotation.from_quat(self.msg.orientation).inv().apply(np.subtract(point, self.position))
+        return round(self.msg.fy * y / z + self.msg.cy), round(self.msg.fx * x / z + self.msg.cx), z
 
     def surfaces_seen(self, client: int, stride: int) -> tuple[np.ndarray, np.ndarray]:
         """What the ray of every ``stride``-th pixel (rows and columns) hits first in ``client``,
@@ -116,14 +114,13 @@ def wam_state(q=NEUTRAL_RAD) -> msgs.wam_state_t:
     return msg
 
 
-def sim_truth(scene: str = "arat_cube_50mm", extra=()) -> msgs.sim_truth_t:
-    """A SIM_TRUTH of the scene's objects at their start poses, then ``extra`` (name, type, position),
-    upright."""
+def sim_truth(scene: str = "arat_cube_50mm", extra: tuple[Placement, ...] = ()) -> msgs.sim_truth_t:
+    """A SIM_TRUTH of the scene's objects at their start poses, and of ``extra``."""
     msg = msgs.sim_truth_t()
-    placements = [(p.name, p.type_name, p.position_m, p.orientation) for p in load_scene(scene).instances]
-    for name, type_name, position, orientation in [*placements, *((*item, (0.0, 0.0, 0.0, 1.0)) for item in extra)]:
+    for placement in (*load_scene(scene).instances, *extra):
         obj = msgs.sim_object_t()
-        obj.name, obj.type, obj.position, obj.orientation = name, type_name, list(position), list(orientation)
+        obj.name, obj.type = placement.name, placement.type_name
+        obj.position, obj.orientation = list(placement.position_m), list(placement.orientation)
         msg.objects.append(obj)
     msg.num_objects = len(msg.objects)
     return msg

@@ -1,0 +1,90 @@
+"""The camera's copy of the scene follows what it is told: objects appear, move, change type and
+vanish as reported, unknown types stay out, and the robot takes the measured angles."""
+
+import math
+
+import numpy as np
+import pybullet
+import pytest
+
+from ait.model_library import IDENTITY
+from ait.model_library.pybullet_builder import object_pose
+from ait.robot.links import ARM_JOINTS, INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
+from ait.services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
+from ait.services.camera.optics import Intrinsics, camera2world_from_look_at
+from tests.services.camera.conftest import NEUTRAL_RAD
+
+TABLE = ObjectPose("table", "table", (0.6, -0.25, -0.02), IDENTITY)
+CUBE = ObjectPose("cube", "cube_50mm", (0.5, 0.1, 0.025), IDENTITY)
+MYSTERY = ObjectPose("mystery", "no_such_type", (0.6, -0.2, 0.05), IDENTITY)
+QUARTER_TURN = (0.0, 0.0, math.sin(math.pi / 4), math.cos(math.pi / 4))
+
+
+@pytest.fixture
+def mirror():
+    camera2world = camera2world_from_look_at(np.array([-0.25, -0.25, 1.2]), np.array([0.5, -0.3, 0.0]))
+    mirror = Mirror(Intrinsics.from_fov(320, 240, math.radians(43.0)), camera2world, 0.1, 4.0)
+    yield mirror
+    mirror.close()
+
+
+def body_count(mirror: Mirror) -> int:
+    return pybullet.getNumBodies(physicsClientId=mirror.client)
+
+
+def test_objects_are_built_moved_rebuilt_and_removed_as_reported(mirror):
+    assert mirror.pose_objects([TABLE, CUBE]) == []
+    assert {name: body.type for name, body in mirror.bodies.items()} == {"table": "table", "cube": "cube_50mm"}
+    cube = mirror.bodies["cube"].id
+
+    mirror.pose_objects([TABLE, CUBE._replace(position_m=(0.4, 0.0, 0.1), orientation=QUARTER_TURN)])
+    assert mirror.bodies["cube"].id == cube, "moved, not rebuilt"
+    position, orientation = object_pose(mirror.client, cube)
+    assert position == pytest.approx((0.4, 0.0, 0.1))
+    assert orientation == pytest.approx(QUARTER_TURN)
+
+    mirror.pose_objects([TABLE, CUBE._replace(type="ball_75mm")])
+    assert mirror.bodies["cube"].type == "ball_75mm"
+    assert body_count(mirror) == 3, "the robot, the table and the ball: the cube's body is gone"
+
+    mirror.pose_objects([TABLE])
+    assert list(mirror.bodies) == ["table"]
+    assert body_count(mirror) == 2
+
+
+def test_an_unknown_type_is_refused_once_while_it_is_reported(mirror):
+    [refusal] = mirror.pose_objects([TABLE, MYSTERY])
+    assert (refusal.name, refusal.type) == ("mystery", "no_such_type")
+    assert "no such object" in refusal.reason
+    assert mirror.pose_objects([TABLE, MYSTERY]) == [], "not again with every frame"
+    assert mirror.refused == {"mystery": "no_such_type"}
+    assert list(mirror.bodies) == ["table"]
+
+    assert mirror.pose_objects([TABLE]) == []
+    assert mirror.refused == {}
+    assert mirror.pose_objects([TABLE, MYSTERY._replace(type="cube_50mm")]) == []
+    assert mirror.bodies["mystery"].type == "cube_50mm"
+
+
+def test_the_robot_takes_the_measured_arm_and_hand_angles(mirror):
+    arm = np.linspace(-0.3, 0.3, 7)
+    mirror.pose_robot(arm, HandAngles(1.0, (0.5, 0.6, 0.7), (0.2, 0.3, 0.4)))
+
+    def angles(names):
+        return [pybullet.getJointState(mirror.robot.body, mirror.robot.joints[name],
+                                       physicsClientId=mirror.client)[0] for name in names]
+
+    assert angles(ARM_JOINTS) == pytest.approx(arm)
+    assert angles(SPREAD_JOINTS) == pytest.approx([1.0, 1.0])
+    assert angles(INNER_JOINTS) == pytest.approx([0.5, 0.6, 0.7])
+    assert angles(OUTER_JOINTS) == pytest.approx([0.2, 0.3, 0.4])
+
+
+def test_where_nothing_is_in_view_the_depth_is_zero(mirror):
+    mirror.pose_robot(NEUTRAL_RAD, OPEN_HAND)
+    picture = mirror.render()  # no table: only the robot is there to see
+    assert picture.depth_m.shape == (240, 320)
+    assert (picture.rgb.shape, picture.rgb.dtype) == ((240, 320, 3), np.uint8)
+    robot = picture.depth_m > 0
+    assert 0.05 < robot.mean() < 0.5
+    assert np.all(picture.depth_m[robot] < 2.0), "the robot is within reach of the camera"
