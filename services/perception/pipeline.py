@@ -1,0 +1,56 @@
+"""One frame through the stages, each timed by the caller's clock (the service passes
+``ctx.perf_counter``, a bench ``time.perf_counter``), so that the figures come from the same place
+as the rest of the rig's.
+
+What stands on the table is thinned to one point per voxel of about the point spacing at 320x240
+before the robot filter and DBSCAN, whose costs would otherwise grow fourfold at 640x480.
+"""
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import open3d as o3d
+
+from ait.services.perception.cloud import DepthFrame, points_from_depth
+from ait.services.perception.plane import Plane, PlaneParams, find_table, standing_on
+from ait.services.perception.segment import Candidate, SegmentParams, candidates
+from ait.services.perception.self_filter import RobotFilter
+
+STAGES = ("cloud", "plane", "self_filter", "segment")
+
+
+@dataclass(frozen=True)
+class PipelineParams:
+    plane: PlaneParams = field(default_factory=PlaneParams)
+    segment: SegmentParams = field(default_factory=SegmentParams)
+    voxel_m: float = 0.005
+
+
+@dataclass(frozen=True, eq=False)
+class FrameResult:
+    table: Plane
+    candidates: list[Candidate]
+    stage_s: dict[str, float]  # seconds per stage, in the order of STAGES
+
+
+def perceive(frame: DepthFrame, joint_rad: Mapping[str, float], robot: RobotFilter, clock: Callable[[], float],
+             params: PipelineParams = PipelineParams()) -> FrameResult:
+    """The table and the object candidates in one frame, with the robot at ``joint_rad``; raises
+    ``BadFrame`` (from the stages) for a frame that cannot be used."""
+    times = [clock()]
+    points_m, _ = points_from_depth(frame.depth_m, frame.intrinsics, frame.camera2world)
+    times.append(clock())
+    table = find_table(points_m, params.plane)
+    on_table = _thinned(points_m[standing_on(table, points_m, params.plane)], params.voxel_m)
+    times.append(clock())
+    objects_m = on_table[~robot.robot_points(on_table, joint_rad)]
+    times.append(clock())
+    found = candidates(objects_m, table, params.segment)
+    times.append(clock())
+    return FrameResult(table, found, {stage: end - start for stage, start, end in zip(STAGES, times, times[1:])})
+
+
+def _thinned(points_m: np.ndarray, voxel_m: float) -> np.ndarray:
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points_m))
+    return np.asarray(cloud.voxel_down_sample(voxel_m).points)
