@@ -15,7 +15,6 @@
 #   teleop      keyboard / gamepad / scripted input instead of a BCI
 #   perception  segmentation, template matching, ICP, tracking
 #   assist      intent inference and arbitration (AIT or direct control)
-#   servo       task-space servo and joint control
 #   trials      the experimenter: scenes, instructions, scores
 
 name: ait-rig
@@ -45,6 +44,17 @@ services:
     command: ["ait", "run", "emulator"]
     healthcheck:
       test: ["CMD", "ait", "health", "emulator", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 10s
+      retries: 3
+
+  servo:
+    <<: *service
+    # SERVO_TARGET to WAM torques at 500 Hz and hand commands at 50 Hz, within the safety limits
+    command: ["ait", "run", "servo"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "servo", "--timeout-s", "3"]
       interval: 10s
       timeout: 5s
       start_period: 10s

@@ -10,6 +10,7 @@ REGISTRY: dict[str, str] = {
     "camera": "ait.services.camera:Camera",
     "emulator": "ait.services.emulator:Emulator",
     "monitor": "ait.services.monitor:Monitor",
+    "servo": "ait.services.servo:Servo",
 }
 
 

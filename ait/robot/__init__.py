@@ -16,7 +16,7 @@ _MODULE_OF = {
     **dict.fromkeys(("DEFAULT_DESCRIPTION_PATH", "RobotDescription", "RobotDescriptionError", "load_description"),
                     "description"),
     **dict.fromkeys(("elbow_position", "flange_pose", "grasp_pose", "gravity_torques", "jacobian", "link_frames",
-                     "potential_energy"), "kinematics"),
+                     "point_jacobian", "potential_energy"), "kinematics"),
     **dict.fromkeys(("ARM_JOINTS", "FINGER_LINKS", "FT_JOINT", "GRASP_LINK", "HAND_JOINTS", "INNER_JOINTS",
                      "OUTER_JOINTS", "PALM_LINK", "SPREAD_JOINTS"), "links"),
     **dict.fromkeys(("DEFAULT_URDF_PATH", "urdf_text", "write_urdf"), "urdf"),

@@ -56,7 +56,7 @@ def jacobian(desc: RobotDescription, q, point: str = "grasp") -> np.ndarray:
     tips = {"flange": frames[-1], "grasp": frames[-1] @ _model(desc).grasp2flange}
     if point not in tips:
         raise ValueError(f"point must be one of {sorted(tips)}, not {point!r}")
-    return _point_jacobian(frames, tips[point][:3, 3])
+    return point_jacobian(frames, tips[point][:3, 3])
 
 
 def gravity_torques(desc: RobotDescription, q, g: float = STANDARD_GRAVITY_M_S2,
@@ -111,10 +111,12 @@ def _link_masses(desc: RobotDescription, frames: np.ndarray, payload_kg: float) 
     return masses, moments
 
 
-def _point_jacobian(frames: np.ndarray, point: np.ndarray) -> np.ndarray:
-    """Jacobian (6, 7) of a point fixed to link 7: joint j turns about z of frame j-1."""
-    axes, origins = frames[:-1, :3, 2], frames[:-1, :3, 3]
-    return np.vstack([np.cross(axes, point - origins).T, axes.T])
+def point_jacobian(frames: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """Geometric Jacobian (6, n) of a point fixed to link n, from DH frames 0..n (``link_frames(...)[:n + 1]``):
+    joint j turns about z of frame j-1. For a controller that has the frames already."""
+    axes, arms = frames[:-1, :3, 2].T, point[:, None] - frames[:-1, :3, 3].T
+    linear = axes[[1, 2, 0]] * arms[[2, 0, 1]] - axes[[2, 0, 1]] * arms[[1, 2, 0]]  # axes x arms; np.cross is slow
+    return np.vstack([linear, axes])
 
 
 def _joint_vector(q) -> np.ndarray:

@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""Measures the servo on this machine and prints the figures.
+
+1. Compute time per 500 Hz step: the servo's WAM_STATE handler (kinematics, least squares,
+   nullspace, limits, PI, gravity, publishing WAM_COMMAND), in lockstep beside the emulator while it
+   follows a velocity that sweeps the hand around the workspace; p50 / p99 / max (target p99 < 0.5 ms).
+2. Latency in lockstep: from a SERVO_TARGET's publication to the first WAM_COMMAND that carries its
+   cause_utime, in 500 Hz steps.
+
+Usage: python scripts/bench_servo.py [--seconds 10]
+"""
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from ait import msgs
+from ait.runtime import Lockstep
+from ait.services.emulator import Emulator
+from ait.services.emulator.service import EmulatorParams
+from ait.services.servo import Servo
+
+TARGET_PERIOD_S = 0.02
+STEP_US = 2000
+
+
+def sweeping_target(t: float) -> msgs.servo_target_t:
+    target = msgs.servo_target_t()
+    target.translation_mode = msgs.servo_target_t.TARGET_VELOCITY
+    target.rotation_mode = msgs.servo_target_t.TARGET_HOLD
+    target.linear_velocity = (0.0, 0.1 * math.cos(t), 0.05 * math.sin(2 * t))
+    target.orientation = (0.0, 0.0, 0.0, 1.0)
+    target.compliance_profile = "free"
+    return target
+
+
+class TimedServo(Servo):
+    """The servo, its control step timed."""
+
+    durations: list[float] = []
+
+    def on_wam_state(self, msg, now):
+        started = time.perf_counter()
+        super().on_wam_state(msg, now)
+        self.durations.append(time.perf_counter() - started)
+
+
+def measure(seconds: float) -> tuple[np.ndarray, list[int]]:
+    """Step durations (ms) and, for every target, the steps until a WAM_COMMAND carried it."""
+    durations, latencies, pending = TimedServo.durations, [], {}
+    with Lockstep(seed=1) as sim:
+        sim.add(Emulator, EmulatorParams(start_pose="neutral"))
+        sim.add(TimedServo)
+
+        def on_command(channel, data, now):
+            cause = msgs.wam_command_t.decode(data).cause_utime
+            if cause in pending:
+                latencies.append((now - pending.pop(cause)) // STEP_US)
+        sim.tap("WAM_COMMAND", on_command)
+        sim.start()
+        sim.run_for(0.2)
+        durations.clear()
+        for i in range(round(seconds / TARGET_PERIOD_S)):
+            target = sweeping_target(i * TARGET_PERIOD_S)
+            target.utime = target.cause_utime = pending_key = sim.now + 1  # unique, never a command's
+            pending[pending_key] = sim.now
+            sim.publish("SERVO_TARGET", target)
+            sim.run_for(TARGET_PERIOD_S)
+    return np.array(durations) * 1e3, latencies
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds to measure over")
+    args = parser.parse_args()
+    durations, latencies = measure(args.seconds)
+    p50, p99 = np.percentile(durations, [50, 99])
+    print(f"servo step compute time over {len(durations)} steps: p50 {p50:.3f} ms, p99 {p99:.3f} ms, "
+          f"max {durations.max():.3f} ms (target p99 < 0.5 ms)")
+    print(f"SERVO_TARGET to the first WAM_COMMAND using it, lockstep: {min(latencies)}..{max(latencies)} steps "
+          f"of 2 ms over {len(latencies)} targets")
+
+
+if __name__ == "__main__":
+    main()

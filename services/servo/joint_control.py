@@ -1,0 +1,60 @@
+"""Joint-velocity PI control to torques, on top of gravity compensation, and stall detection.
+
+The integral of the velocity error is the reference's lead over the measured position,
+q_ref - q, since the reference is the integral of the commanded velocity (plus the compliance
+offsets). So the integral torque is what builds up when something holds the arm back, which is
+what the stall detection watches. There is no D term: it would act on the measured acceleration,
+and the light wrist (its J5-J7 mode of ~3e-4 kg m^2) takes no more velocity feedback than it has.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class JointLoop:
+    velocity_gains: np.ndarray  # (7,) N m s/rad
+    integral_gains: np.ndarray  # (7,) N m/rad
+    pid_limits: np.ndarray  # (7,) N m, the controller's share
+    motor_limits: np.ndarray  # (7,) N m, what the motors apply
+
+    def integral_torques(self, reference_lead: np.ndarray) -> np.ndarray:
+        return self.integral_gains * reference_lead
+
+    def torques(self, qd_command: np.ndarray, qd: np.ndarray, reference_lead: np.ndarray,
+                gravity: np.ndarray, scale: np.ndarray) -> np.ndarray:
+        """Gravity compensation plus the PI output (times ``scale``, per joint), the PI output
+        within the PID limits and the sum within the motor limits."""
+        pi = self.velocity_gains * (qd_command - qd) + self.integral_torques(reference_lead)
+        pi = np.clip(scale * pi, -self.pid_limits, self.pid_limits)
+        return np.clip(gravity + pi, -self.motor_limits, self.motor_limits)
+
+
+class StallDetector:
+    """Ramps down the controller torque of joints whose integral torque built up past a threshold:
+    they push against something that the wrist F/T cannot see (a contact above the wrist). A
+    stalled joint recovers, its wound-up reference dropped, once it is commanded away from the
+    stall; its torque then ramps up again."""
+
+    def __init__(self, thresholds_n_m: np.ndarray, ramp_s: float, release_rad_s: float):
+        self.thresholds = thresholds_n_m
+        self.ramp_s = ramp_s
+        self.release_rad_s = release_rad_s
+        self.direction = np.zeros(len(thresholds_n_m))  # sign of the stalled push, 0: not stalled
+        self.scale = np.ones(len(thresholds_n_m))  # of each joint's controller torque
+
+    @property
+    def stalled(self) -> np.ndarray:
+        return self.direction != 0
+
+    def update(self, integral_torques: np.ndarray, qd_desired: np.ndarray, dt: float) -> np.ndarray:
+        """Called every control step; returns the joints that recovered in it (their references
+        should be set back to the measured positions)."""
+        recovered = self.stalled & (qd_desired * self.direction < -self.release_rad_s)
+        self.direction[recovered] = 0
+        newly = ~self.stalled & (np.abs(integral_torques) > self.thresholds)
+        self.direction[newly] = np.sign(integral_torques[newly])
+        step = dt / self.ramp_s
+        self.scale = np.clip(np.where(self.stalled, self.scale - step, self.scale + step), 0.0, 1.0)
+        return recovered

@@ -1,0 +1,47 @@
+"""The servo's parameters: one frozen dataclass, units in the names, overridable from a rig config."""
+
+from dataclasses import dataclass
+
+from ait.runtime import param
+
+Joints = tuple[float, float, float, float, float, float, float]
+
+
+@dataclass(frozen=True)
+class ServoParams:
+    # task space
+    translation_weight: float = param(1.0, "weight of the translation error in the least squares (per m^2)")
+    rotation_weight_m2: float = param(0.04, "weight of the rotation error: 1 rad counts as this many m^2")
+    damping_m2: float = param(1e-3, "damped least squares lambda: trades tracking for bounded joint speeds")
+    pose_gain_per_s: float = param(4.0, "proportional gain from pose error to twist")
+    leash_m: float = param(0.01, "a velocity-integrated goal stays this close to the reference position")
+    leash_rad: float = param(0.03, "and this close to the reference orientation")
+    # nullspace
+    neutral_gain_per_s: float = param(0.3, "nullspace pull toward the neutral pose (good manipulability)")
+    elbow_margin_m: float = param(0.15, "the elbow is pushed up when lower than this above the table")
+    elbow_gain_per_m_s: float = param(20.0, "nullspace speed per m^2 of elbow-height deficit (hinge gradient)")
+    table_height_m: float = param(0.0, "the table top, world z")
+    # limits
+    workspace_lower_m: tuple[float, float, float] = param((0.2, -0.7, 0.05), "grasp-frame box, world, lower corner")
+    workspace_upper_m: tuple[float, float, float] = param((0.85, 0.4, 0.8), "grasp-frame box, world, upper corner")
+    workspace_decel_m_s2: float = param(1.0, "braking at the box faces: approach speed <= sqrt(2 a d)")
+    workspace_return_per_s: float = param(5.0, "speed back into the box per m outside it")
+    refuse_outside_m: float = param(0.05, "a pose target farther than this outside the box is refused")
+    joint_margin_rad: float = param(0.08, "the reference stops this far inside the joint position limits")
+    velocity_fraction: float = param(0.8, "joint speeds are scaled to stay below this share of the hardware limits")
+    acceleration_limits_rad_s2: Joints = param((2.0, 2.0, 4.0, 4.0, 8.0, 8.0, 8.0), "joint acceleration limits")
+    # joint control
+    velocity_gains_n_m_s: Joints = param(
+        (25.0, 40.0, 10.0, 12.0, 0.1, 0.5, 0.05),
+        "P of the joint-velocity loop; J5 and J7 stay below inertia / period of their light mode at J6 = 0")
+    integral_gains_n_m: Joints = param((150.0, 300.0, 60.0, 100.0, 3.0, 10.0, 1.0),
+                                       "I of the joint-velocity loop (N m per rad of reference lead)")
+    # compliance and stall
+    compliance_gain_rad_s_per_n_m: float = param(
+        0.05, "K: reference yield speed per N m of J^T F_e (x the profile's gain_scale)")
+    default_profile: str = param("free", "compliance profile when a target names none")
+    stall_fraction: float = param(0.6, "a joint stalls when its integral torque passes this share of its PID limit")
+    stall_ramp_s: float = param(0.5, "a stalled joint's controller torque ramps down (and back up) over this time")
+    stall_release_rad_s: float = param(0.02, "a stalled joint recovers once commanded this fast away from the stall")
+    # deadman
+    deadman_timeout_s: float = param(0.15, "stop when no valid target came for this long")

@@ -1,0 +1,181 @@
+"""The servo: SERVO_TARGET to WAM torques at 500 Hz (one WAM_COMMAND per WAM_STATE) and to
+BarrettHand commands at 50 Hz.
+
+Every step: the goal pose moves by the target's modes; the twist from the reference pose to it is
+cut at the workspace box and turned into joint velocities by damped least squares, with the
+nullspace objectives and the compliant yield added; the joint limits shape the result, which is
+integrated into the joint reference; a joint-velocity PI loop with gravity compensation makes the
+arm follow, and stalled joints let go. The algorithms live in their own modules; this one wires them.
+"""
+
+import numpy as np
+
+from ait import msgs
+from ait.robot import flange_pose, grasp_pose, gravity_torques, link_frames, load_description, point_jacobian
+from ait.runtime import Input, Periodic, Service
+from ait.services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
+from ait.services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
+from ait.services.servo.hand import hand_motors
+from ait.services.servo.joint_control import JointLoop, StallDetector
+from ait.services.servo.limits import clip_to_box, clip_to_joint_range, limit_acceleration, scale_to_speed_limits
+from ait.services.servo.nullspace import away_from_table, toward_pose
+from ait.services.servo.params import ServoParams
+from ait.services.servo.task_space import damped_least_squares, nullspace_projector
+
+CONTROL_PERIOD_S = 0.002  # WAM_STATE's period: the first step's dt
+
+
+class Servo(Service):
+    """Task-space servo with nullspace objectives, limits, compliance and joint PI control."""
+
+    name = "servo"
+    Params = ServoParams
+    inputs = (
+        Input("SERVO_TARGET", "on_target"),
+        Input("WAM_STATE", "on_wam_state"),
+        Input("WAM_FT", "on_wam_ft"),
+    )
+    outputs = ("WAM_COMMAND", "HAND_COMMAND")
+    periodic = (Periodic("publish_hand", hz=50.0),)
+
+    def start(self, now: int) -> None:
+        p = self.params
+        self.description = load_description()
+        arm = self.description.arm
+        self.grasp2flange = np.linalg.inv(flange_pose(self.description, arm.neutral_rad)) @ grasp_pose(
+            self.description, arm.neutral_rad)
+        self.loop = JointLoop(np.array(p.velocity_gains_n_m_s), np.array(p.integral_gains_n_m),
+                              arm.pid_torque_limits_n_m, arm.motor_torque_limits_n_m)
+        self.stall = StallDetector(p.stall_fraction * arm.pid_torque_limits_n_m, p.stall_ramp_s, p.stall_release_rad_s)
+        self.weights = np.repeat([p.translation_weight, p.rotation_weight_m2], 3)
+        self.box = (np.array(p.workspace_lower_m), np.array(p.workspace_upper_m))
+        self.joint_range = (arm.position_limits_rad[:, 0] + p.joint_margin_rad,
+                            arm.position_limits_rad[:, 1] - p.joint_margin_rad)
+        self.speed_limits = p.velocity_fraction * arm.velocity_limits_rad_s
+        self.accel_limits = np.array(p.acceleration_limits_rad_s2)
+        self.gains = (Gains(p.pose_gain_per_s, p.leash_m), Gains(p.pose_gain_per_s, p.leash_rad))
+        self.profile = find_profile(p.default_profile)
+        self.target: msgs.servo_target_t | None = None
+        self.target_us = 0
+        self.refusing = False
+        self.sensor_force = np.zeros(3)
+        self.q_ref: np.ndarray | None = None
+        self.last_state_us: int | None = None
+        self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0)
+
+    # --- inputs -------------------------------------------------------------------------------------
+
+    def on_target(self, msg: msgs.servo_target_t, now: int) -> None:
+        try:
+            self.profile = self._checked_profile(msg)
+        except (ValueError, UnknownProfile) as exc:
+            self.ctx.metrics["targets_refused"] += 1
+            if not self.refusing:  # one line per run of refusals
+                self.ctx.log.warning("refusing targets, keeping the last safe one: %s", exc.args[0])
+            self.refusing = True
+            return
+        self.refusing = False
+        self.target, self.target_us = msg, now
+        self.commands = axis_commands(msg)
+        self.ctx.metrics["targets"] += 1
+
+    def on_wam_ft(self, msg: msgs.wam_ft_t, now: int) -> None:
+        self.sensor_force = np.array(msg.force)
+
+    def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
+        q, qd = np.array(msg.position), np.array(msg.velocity)
+        dt = CONTROL_PERIOD_S if self.last_state_us is None else (now - self.last_state_us) / 1e6
+        self.last_state_us = now
+        if msg.safety != msgs.wam_state_t.SAFETY_ACTIVE or self.q_ref is None:
+            self._anchor(q)  # idle or faulted: the motors do not follow; start again from where the arm is
+        self._report_arm(msg)
+        qd_command = self._joint_velocities(q, now, dt)
+        torque = self.loop.torques(qd_command, qd, self.q_ref - q, gravity_torques(self.description, q),
+                                   self.stall.scale)
+        command = msgs.wam_command_t()
+        command.utime = now
+        command.cause_utime = self.target.cause_utime if self.target else 0
+        command.torque = torque.tolist()
+        self.ctx.publish("WAM_COMMAND", command)
+
+    def publish_hand(self, now: int, dt: float) -> None:
+        motors = hand_motors(None if self._stopping(now) else self.target, self.description.hand.inner.velocity_rad_s)
+        command = msgs.hand_command_t()
+        command.utime = now
+        command.cause_utime = self.target.cause_utime if self.target else 0
+        command.mode, command.value, command.max_effort = motors.modes, motors.values, motors.efforts
+        self.ctx.publish("HAND_COMMAND", command)
+
+    # --- the control step ---------------------------------------------------------------------------
+
+    def _joint_velocities(self, q: np.ndarray, now: int, dt: float) -> np.ndarray:
+        """The joint velocity command of this step, integrated into the reference."""
+        p = self.params
+        frames = link_frames(self.description, self.q_ref)
+        pose = frames[-1] @ self.grasp2flange
+        jac = point_jacobian(frames, pose[:3, 3])
+        stopping = self._stopping(now)
+        self.ctx.metrics["stopped"] = float(stopping)
+        if stopping:
+            self.goal_position, self.goal_rotation = pose[:3, 3], pose[:3, :3]
+        twist = np.zeros(6) if stopping else self._twist(pose, dt)
+        twist[:3] = clip_to_box(pose[:3, 3], twist[:3], *self.box, p.workspace_decel_m_s2, p.workspace_return_per_s)
+        qd = damped_least_squares(jac, twist, self.weights, p.damping_m2)
+        if not stopping:
+            secondary = (toward_pose(self.q_ref, self.description.arm.neutral_rad, p.neutral_gain_per_s)
+                         + away_from_table(frames, p.table_height_m, p.elbow_margin_m, p.elbow_gain_per_m_s))
+            qd += nullspace_projector(jac) @ secondary
+        force = unwanted_force(world_force(self.sensor_force, frames[-1][:3, :3]), self.profile)
+        yielding = yield_velocity(jac[:3], force, p.compliance_gain_rad_s_per_n_m * self.profile.gain_scale)
+        self._move_goals(jac @ yielding * dt)
+        qd += yielding
+        qd = clip_to_joint_range(self.q_ref, qd, *self.joint_range, self.accel_limits, p.workspace_return_per_s)
+        qd = scale_to_speed_limits(qd, self.speed_limits)
+        recovered = self.stall.update(self.loop.integral_torques(self.q_ref - q), qd, dt)
+        self.q_ref[recovered] = q[recovered]  # drop the wound-up lead
+        qd = limit_acceleration(qd, self.qd_command, self.accel_limits, dt)
+        qd[self.stall.stalled] = 0.0  # a stalled joint's reference waits where it stalled
+        self.ctx.metrics["stalled_joints"] = int(self.stall.stalled.sum())
+        self.qd_command = qd
+        self.q_ref = self.q_ref + qd * dt
+        return qd
+
+    def _twist(self, pose: np.ndarray, dt: float) -> np.ndarray:
+        """The twist toward the goal, which moves with the target (see ``goal.follow``)."""
+        translation, rotation = self.commands
+        self.goal_position, linear = follow(TRANSLATION, translation, self.goal_position, pose[:3, 3], self.gains[0], dt)
+        self.goal_rotation, angular = follow(ROTATION, rotation, self.goal_rotation, pose[:3, :3], self.gains[1], dt)
+        return np.concatenate([linear, angular])
+
+    def _move_goals(self, displacement: np.ndarray) -> None:
+        """The goals go along with the compliant yield: a held pose is let go of, not pushed back to."""
+        self.goal_position = TRANSLATION.moved(self.goal_position, displacement[:3])
+        self.goal_rotation = ROTATION.moved(self.goal_rotation, displacement[3:])
+
+    def _report_arm(self, msg: msgs.wam_state_t) -> None:
+        if msg.safety_reason:
+            self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, f"arm faulted: {msg.safety_reason}")
+        else:
+            self.ctx.set_state(msgs.heartbeat_t.STATE_RUNNING)
+
+    def _stopping(self, now: int) -> bool:
+        """The deadman: no valid target for the timeout (or none yet). The arm brakes within the
+        acceleration limits and holds the pose where it stops."""
+        return self.target is None or now - self.target_us > self.params.deadman_timeout_s * 1e6
+
+    def _anchor(self, q: np.ndarray) -> None:
+        """Reference, goal and commanded velocity set to the measured arm at rest."""
+        self.q_ref, self.qd_command = q.copy(), np.zeros(7)
+        pose = grasp_pose(self.description, q)
+        self.goal_position, self.goal_rotation = pose[:3, 3], pose[:3, :3]
+
+    def _checked_profile(self, msg: msgs.servo_target_t):
+        """The target's compliance profile; refuses a pose target too far outside the workspace box
+        and an unknown profile."""
+        if msg.translation_mode == POSE:
+            lower, upper = self.box
+            outside = np.maximum(lower - msg.position, np.asarray(msg.position) - upper).max()
+            if outside > self.params.refuse_outside_m:
+                raise ValueError(f"pose target {np.round(msg.position, 3).tolist()} is {outside:.3f} m outside "
+                                 f"the workspace box")
+        return find_profile(msg.compliance_profile or self.params.default_profile)

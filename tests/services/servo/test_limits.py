@@ -1,0 +1,55 @@
+"""Workspace box, joint range, speed and acceleration limits."""
+
+import numpy as np
+
+from ait.services.servo.limits import (braking_speed, clip_to_box, clip_to_joint_range, limit_acceleration,
+                                       scale_to_speed_limits)
+
+LOWER, UPPER = np.array([0.0, 0.0, 0.0]), np.array([1.0, 1.0, 1.0])
+
+
+def test_braking_speed_stops_on_the_boundary_and_returns_from_beyond():
+    np.testing.assert_allclose(braking_speed(np.array([0.02, 0.0, -0.01]), 1.0, 5.0), [0.2, 0.0, -0.05])
+
+
+def test_outward_motion_is_cut_at_a_face_and_inward_motion_kept():
+    on_face = np.array([1.0, 0.5, 0.5])
+    np.testing.assert_allclose(clip_to_box(on_face, np.array([0.3, 0.1, -0.2]), LOWER, UPPER, 1.0, 5.0),
+                               [0.0, 0.1, -0.2])
+    np.testing.assert_allclose(clip_to_box(on_face, np.array([-0.3, 0.0, 0.0]), LOWER, UPPER, 1.0, 5.0),
+                               [-0.3, 0.0, 0.0])
+
+
+def test_a_corner_stops_every_outward_axis():
+    corner = np.array([0.0, 1.0, 0.0])
+    np.testing.assert_allclose(clip_to_box(corner, np.array([-0.1, 0.1, -0.1]), LOWER, UPPER, 1.0, 5.0), 0.0)
+    np.testing.assert_allclose(clip_to_box(corner, np.array([0.1, -0.1, 0.1]), LOWER, UPPER, 1.0, 5.0),
+                               [0.1, -0.1, 0.1])
+
+
+def test_near_a_face_the_approach_is_slowed_to_the_braking_speed():
+    near = np.array([0.5, 0.5, 0.98])
+    np.testing.assert_allclose(clip_to_box(near, np.array([0.0, 0.0, 0.5]), LOWER, UPPER, 1.0, 5.0),
+                               [0.0, 0.0, 0.2])
+
+
+def test_outside_the_box_the_point_is_sent_back():
+    outside = np.array([0.5, 0.5, -0.01])
+    np.testing.assert_allclose(clip_to_box(outside, np.zeros(3), LOWER, UPPER, 1.0, 5.0), [0.0, 0.0, 0.05])
+
+
+def test_joints_brake_toward_their_limits():
+    q = np.array([0.98, 0.0])
+    qd = clip_to_joint_range(q, np.array([1.0, -3.0]), np.array([-1.0, -1.0]), np.array([1.0, 1.0]),
+                             np.array([1.0, 2.0]), 5.0)
+    np.testing.assert_allclose(qd, [0.2, -2.0])
+
+
+def test_speeds_are_scaled_as_a_whole():
+    np.testing.assert_allclose(scale_to_speed_limits(np.array([2.0, 1.0]), np.array([1.0, 10.0])), [1.0, 0.5])
+    np.testing.assert_allclose(scale_to_speed_limits(np.array([0.5, 1.0]), np.array([1.0, 10.0])), [0.5, 1.0])
+
+
+def test_acceleration_is_limited_per_joint():
+    np.testing.assert_allclose(limit_acceleration(np.array([1.0, 0.0]), np.array([0.0, 0.001]),
+                                                  np.array([10.0, 10.0]), 0.002), [0.02, 0.0])

@@ -1,0 +1,145 @@
+"""The servo drives the emulated WAM (lockstep, real PyBullet): tracking, limits under random
+commands, compliance at the table, stalls above the wrist, the deadman, refused targets."""
+
+import numpy as np
+import pytest
+
+from ait import msgs
+from ait.services.emulator.safety import ACTIVE
+from ait.services.servo.params import ServoParams
+from ait.services.servo.task_space import rotation_error
+from tests.services.servo.conftest import DESCRIPTION, Target, elbow_height, grasp, joints, target
+
+PARAMS = ServoParams()
+BOX = np.array(PARAMS.workspace_lower_m), np.array(PARAMS.workspace_upper_m)
+PALM_DOWN = (0.7071068, 0.7071068, 0.0, 0.0)
+
+
+def velocity_target(linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0)) -> Target:
+    return target(translation=Target.TARGET_VELOCITY, rotation=Target.TARGET_VELOCITY, linear_velocity=linear,
+                  angular_velocity=angular)
+
+
+def speed_over(states, seconds: float) -> np.ndarray:
+    steps = round(seconds / 0.002)
+    return (grasp(states[-1])[:3, 3] - grasp(states[-1 - steps])[:3, 3]) / seconds
+
+
+def test_a_constant_velocity_is_followed_with_a_bounded_error_and_no_turn(servo_rig):
+    rig = servo_rig()
+    rig.drive(lambda t: target(), 0.3)
+    start = grasp(rig.last())
+    rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.05, 0.1, -0.05)), 2.0)
+    np.testing.assert_allclose(speed_over(rig.states, 1.0), [0.05, 0.1, -0.05], atol=0.005)
+    turned = np.linalg.norm(rotation_error(grasp(rig.last())[:3, :3], start[:3, :3]))
+    assert np.degrees(turned) < 1.0, "the held orientation does not drift"
+
+
+def test_a_pose_is_reached_within_1_cm_and_3_degrees(servo_rig):
+    rig = servo_rig()
+    goal = np.array([0.65, -0.2, 0.2])
+    rig.drive(lambda t: target(translation=Target.TARGET_POSE, rotation=Target.TARGET_POSE, position=goal,
+                               orientation=(0.8660254, 0.5, 0.0, 0.0)), 4.0)  # palm down, turned 60 deg
+    reached = grasp(rig.last())
+    assert np.linalg.norm(reached[:3, 3] - goal) < 0.01
+    orientation = np.array([[0.5, 0.8660254, 0.0], [0.8660254, -0.5, 0.0], [0.0, 0.0, -1.0]])
+    assert np.degrees(np.linalg.norm(rotation_error(orientation, reached[:3, :3]))) < 3.0
+
+
+def test_the_wrist_passes_through_j6_zero_without_a_fault(servo_rig):
+    rig = servo_rig()
+    rig.drive(lambda t: velocity_target(angular=(0.0, -0.4, 0.0)), 3.0)  # pitch the palm: J6 0.64 -> below 0
+    j6 = [state.position[5] for state in rig.states]
+    assert max(j6) > 0.5 and min(j6) < -0.5
+    assert all(state.safety == ACTIVE for state in rig.states[100:])
+
+
+def random_target(rng: np.random.Generator) -> Target:
+    """A new command every 0.5 s: a velocity (translation and rotation), a pose in the box, or a hold."""
+    kind = rng.choice(["velocity", "velocity", "pose", "hold"])
+    if kind == "velocity":
+        return velocity_target(rng.normal(0.0, 0.12, 3), rng.normal(0.0, 0.3, 3))
+    if kind == "pose":
+        return target(translation=Target.TARGET_POSE, rotation=Target.TARGET_HOLD,
+                      position=rng.uniform(*BOX), max_linear_speed=0.3)
+    return target()
+
+
+def test_sixty_seconds_of_random_commands_keep_every_limit(servo_rig):
+    rig = servo_rig()
+    rng = np.random.default_rng(7)
+    for _ in range(120):
+        rig.drive(lambda t, command=random_target(rng): command, 0.5)
+    states = rig.states[50:]  # from the first command on
+    assert all(state.safety == ACTIVE for state in states), rig.last().safety_reason
+    q = np.array([state.position for state in states])
+    limits = DESCRIPTION.arm.position_limits_rad
+    assert np.all(q >= limits[:, 0]) and np.all(q <= limits[:, 1])
+    positions = np.array([grasp(state)[:3, 3] for state in states[::5]])
+    tolerance = 0.01  # the reference stops on the faces; the arm sags below it by up to ~7 mm (the soft wrist)
+    assert np.all(positions >= BOX[0] - tolerance) and np.all(positions <= BOX[1] + tolerance)
+    assert min(elbow_height(state) for state in states[::5]) > PARAMS.elbow_margin_m
+
+
+def test_pushing_the_hand_onto_the_table_is_yielded_to_and_let_go(servo_rig):
+    rig = servo_rig(ServoParams(workspace_lower_m=(0.2, -0.7, -0.1)))  # a box that lets the fingers reach the table
+    rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, 0.0, -0.1)), 5.0)
+    forces = np.array([np.linalg.norm(ft.force) for ft in rig.rig.received["WAM_FT"]])
+    start = 250  # the F/T reads a transient while the arm settles at start-up
+    contact = start + int(np.argmax(forces[start:] > 10.0))
+    assert contact > start, "the fingers reached the table"
+    settled = forces[contact + 50:]  # after the impact (rigid bodies: a one-sample spike)
+    assert settled.max() < 30.0, "the push is yielded to"
+    rig.drive(lambda t: target(), 1.0)
+    assert max(np.linalg.norm(ft.force) for ft in rig.rig.received["WAM_FT"][-250:]) < 6.0, "and let go of"
+    assert rig.servo.ctx.metrics["stalled_joints"] == 0, "the F/T saw the contact: no stall"
+
+
+def spawn_block(rig, position) -> msgs.sim_event_t:
+    request = msgs.sim_control_t()
+    request.op, request.request_id, request.name, request.type = request.OP_SPAWN, 1, "block", "release_platform"
+    request.position, request.orientation = list(position), [0.0, 0.0, 0.0, 1.0]
+    rig.sim.publish("SIM_CONTROL", request)
+    rig.sim.run_for(0.01)
+    return rig.last("SIM_EVENT")
+
+
+def test_the_forearm_against_an_obstacle_stalls_ramps_down_and_recovers(servo_rig):
+    rig = servo_rig()
+    rig.drive(lambda t: target(), 0.2)
+    assert spawn_block(rig, (0.38, 0.2, 0.72)).accepted  # in the air beside the forearm, clear of the hand
+    rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, 0.1, 0.0)), 3.0)
+    assert rig.servo.ctx.metrics["stalled_joints"] >= 1
+    assert rig.servo.stall.scale[0] == 0.0, "J1, held back by the forearm, lets go"
+    assert abs(rig.last("WAM_COMMAND").torque[0]) < 1.0, "nothing but J1's gravity torque (none) is left"
+    rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, -0.1, 0.0)), 1.0)
+    assert rig.servo.ctx.metrics["stalled_joints"] == 0 and rig.servo.stall.scale[0] == 1.0
+    assert all(state.safety == ACTIVE for state in rig.states[100:])
+
+
+def test_the_deadman_stops_the_arm_within_the_timeout_and_the_braking_time(servo_rig):
+    rig = servo_rig()
+    rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, 0.15, 0.0)), 1.5)
+    last_target = rig.sim.now - 20_000
+    braking_s = float(np.max(np.abs(rig.servo.qd_command) / np.array(PARAMS.acceleration_limits_rad_s2)))
+    stop_by = last_target + (PARAMS.deadman_timeout_s + braking_s) * 1e6
+    rig.sim.run_until(int(stop_by) + 2000)
+    assert rig.servo.ctx.metrics["stopped"] == 1.0
+    np.testing.assert_array_equal(rig.servo.qd_command, 0.0)
+    rig.sim.run_for(0.7)
+    settled = [state for state in rig.states if state.utime > stop_by + 0.6e6]  # the lightly damped wrist rings
+    assert max(np.abs(state.velocity).max() for state in settled) < 0.15
+    hand = np.linalg.norm(speed_over(rig.states, 0.1))
+    assert hand < 0.02
+    rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, -0.1, 0.0)), 1.0)
+    assert speed_over(rig.states, 0.5)[1] == pytest.approx(-0.1, abs=0.01), "resumes on the next target"
+
+
+def test_a_pose_far_outside_the_workspace_is_refused_and_the_last_target_kept(servo_rig):
+    rig = servo_rig()
+    rig.drive(lambda t: target(), 0.2)
+    held = grasp(rig.last())[:3, 3]
+    rig.drive(lambda t: target(translation=Target.TARGET_POSE, position=(0.5, 0.0, -0.3)), 0.1)  # into the table
+    assert rig.servo.ctx.metrics["targets_refused"] == 5
+    rig.sim.run_for(0.5)
+    assert np.linalg.norm(grasp(rig.last())[:3, 3] - held) < 0.002
