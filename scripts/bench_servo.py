@@ -6,14 +6,23 @@
    follows a velocity that sweeps the hand around the workspace; p50 / p99 / max (target p99 < 0.5 ms).
 2. Latency in lockstep: from a SERVO_TARGET's publication to the first WAM_COMMAND that carries its
    cause_utime, in 500 Hz steps.
+3. In real time (--realtime S): the emulator and the servo as their own processes, targets at 50 Hz
+   from this script: WAM_COMMAND rate and inter-arrival jitter as a listener sees them, and the
+   latency from a target's publication to the first WAM_COMMAND that carries it (p50 / p99).
 
-Usage: python scripts/bench_servo.py [--seconds 10]
+Usage: python scripts/bench_servo.py [--seconds 10] [--realtime 60]
 """
 
 import argparse
 import math
+import os
+import random
+import subprocess
+import sys
 import time
+from pathlib import Path
 
+import lcm
 import numpy as np
 
 from ait import msgs
@@ -71,9 +80,50 @@ def measure(seconds: float) -> tuple[np.ndarray, list[int]]:
     return np.array(durations) * 1e3, latencies
 
 
+def measure_realtime(seconds: float) -> dict[str, float]:
+    url = f"udpm://239.255.76.67:{random.randint(20000, 60000)}?ttl=0"
+    env = {**os.environ, "LCM_DEFAULT_URL": url}
+    ait = str(Path(sys.executable).with_name("ait"))
+    rig = [subprocess.Popen([ait, "run", name, *extra], env=env, stderr=subprocess.DEVNULL)
+           for name, extra in (("emulator", ["--set", "start_pose=neutral"]), ("servo", []))]
+    lc = lcm.LCM(url)
+    arrivals, latencies, sent = [], [], {}
+
+    def on_command(channel, data):
+        arrivals.append(time.monotonic())
+        cause = msgs.wam_command_t.decode(data).cause_utime
+        if cause in sent:
+            latencies.append(time.monotonic() - sent.pop(cause))
+    lc.subscribe("WAM_COMMAND", on_command)
+    try:
+        while len(arrivals) < 500:  # both up and talking
+            lc.handle_timeout(100)
+        arrivals.clear()
+        started = next_target = time.monotonic()
+        while time.monotonic() - started < seconds:
+            if time.monotonic() >= next_target:
+                target = sweeping_target(next_target - started)
+                target.utime = target.cause_utime = time.time_ns() // 1000
+                sent[target.cause_utime] = time.monotonic()
+                lc.publish("SERVO_TARGET", target.encode())
+                next_target += TARGET_PERIOD_S
+            lc.handle_timeout(1)
+    finally:
+        for process in rig:
+            process.terminate()
+            process.wait()
+    gaps_ms = np.diff(arrivals) * 1e3
+    latency_ms = np.array(latencies) * 1e3
+    return {"rate_hz": (len(arrivals) - 1) / (arrivals[-1] - arrivals[0]),
+            "gap_p99_ms": np.percentile(gaps_ms, 99), "gap_max_ms": gaps_ms.max(),
+            "latency_p50_ms": np.percentile(latency_ms, 50), "latency_p99_ms": np.percentile(latency_ms, 99),
+            "targets": len(latency_ms)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds to measure over")
+    parser.add_argument("--realtime", type=float, default=0.0, help="also run the real-time rig for this long")
     args = parser.parse_args()
     durations, latencies = measure(args.seconds)
     p50, p99 = np.percentile(durations, [50, 99])
@@ -81,6 +131,11 @@ def main() -> None:
           f"max {durations.max():.3f} ms (target p99 < 0.5 ms)")
     print(f"SERVO_TARGET to the first WAM_COMMAND using it, lockstep: {min(latencies)}..{max(latencies)} steps "
           f"of 2 ms over {len(latencies)} targets")
+    if args.realtime:
+        rt = measure_realtime(args.realtime)
+        print(f"real time, {args.realtime:g} s: WAM_COMMAND {rt['rate_hz']:.1f} Hz, gaps p99 {rt['gap_p99_ms']:.2f} ms "
+              f"max {rt['gap_max_ms']:.2f} ms; SERVO_TARGET to WAM_COMMAND p50 {rt['latency_p50_ms']:.2f} ms "
+              f"p99 {rt['latency_p99_ms']:.2f} ms over {rt['targets']} targets")
 
 
 if __name__ == "__main__":
