@@ -19,7 +19,7 @@ import numpy as np
 from ait.robot.description import N_ARM_JOINTS, RobotDescription
 from ait.robot.inertia import combined, shapes_inertial
 from ait.robot.links import FLANGE_LINK, GRASP_LINK, carried_inertial, rest_transforms, robot_links
-from ait.robot.transforms import dh_transform, translation
+from ait.robot.transforms import translation
 
 STANDARD_GRAVITY_M_S2 = 9.81
 
@@ -27,10 +27,18 @@ STANDARD_GRAVITY_M_S2 = 9.81
 def link_frames(desc: RobotDescription, q) -> np.ndarray:
     """``frame2world`` for DH frames 0..7, shape (8, 4, 4)."""
     q = _joint_vector(q)
+    model = _model(desc)
+    # the seven standard DH transforms Rz(q) Tz(d) Tx(a) Rx(alpha) at once (the servo needs them at 500 Hz)
+    cos_q, sin_q = np.cos(q), np.sin(q)
+    steps = model.dh_template.copy()
+    steps[:, 0, 0], steps[:, 1, 0] = cos_q, sin_q
+    steps[:, 0, 1], steps[:, 1, 1] = -sin_q * model.cos_alpha, cos_q * model.cos_alpha
+    steps[:, 0, 2], steps[:, 1, 2] = sin_q * model.sin_alpha, -cos_q * model.sin_alpha
+    steps[:, 0, 3], steps[:, 1, 3] = model.a_m * cos_q, model.a_m * sin_q
     frames = np.empty((N_ARM_JOINTS + 1, 4, 4))
-    frames[0] = translation((0.0, 0.0, desc.arm.j1_height_m))
-    for i, (a, alpha, d) in enumerate(desc.arm.dh.tolist()):
-        frames[i + 1] = frames[i] @ dh_transform(a, alpha, d, q[i])
+    frames[0] = model.frame0
+    for i in range(N_ARM_JOINTS):
+        frames[i + 1] = frames[i] @ steps[i]
     return frames
 
 
@@ -86,6 +94,11 @@ class _Model:
     grasp2flange: np.ndarray  # (4, 4)
     masses_kg: np.ndarray  # (7,): link i; link 7 with the sensor and hand it carries
     coms_m: np.ndarray  # (7, 3): centre of mass of each, in DH frame i
+    frame0: np.ndarray  # (4, 4): DH frame 0 in the world
+    a_m: np.ndarray  # (7,) DH a
+    cos_alpha: np.ndarray  # (7,)
+    sin_alpha: np.ndarray  # (7,)
+    dh_template: np.ndarray  # (7, 4, 4): the joint-independent entries of each DH transform
 
 
 @functools.cache
@@ -94,10 +107,15 @@ def _model(desc: RobotDescription) -> _Model:
     links = robot_links(desc)
     inertials = [shapes_inertial(body.mass_kg, body.shapes) for body in desc.arm.links]
     inertials[-1] = combined([inertials[-1], carried_inertial(links, FLANGE_LINK)])
+    a_m, alpha_rad, d_m = desc.arm.dh.T
+    template = np.zeros((N_ARM_JOINTS, 4, 4))
+    template[:, 2, 1], template[:, 2, 2], template[:, 2, 3], template[:, 3, 3] = np.sin(alpha_rad), np.cos(alpha_rad), d_m, 1.0
     return _Model(
         grasp2flange=rest_transforms(links, FLANGE_LINK)[GRASP_LINK],
         masses_kg=np.array([inertial.mass_kg for inertial in inertials]),
         coms_m=np.array([inertial.com_m for inertial in inertials]),
+        frame0=translation((0.0, 0.0, desc.arm.j1_height_m)),
+        a_m=a_m, cos_alpha=np.cos(alpha_rad), sin_alpha=np.sin(alpha_rad), dh_template=template,
     )
 
 

@@ -3,7 +3,6 @@
 A transform ``a2b`` maps coordinates in frame ``a`` to frame ``b`` (it is frame ``a``'s pose in ``b``).
 """
 
-import math
 
 import numpy as np
 
@@ -27,15 +26,3 @@ def rotation_y(angle_rad: float) -> np.ndarray:
 def rotation_z(angle_rad: float) -> np.ndarray:
     c, s = np.cos(angle_rad), np.sin(angle_rad)
     return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-
-
-def dh_transform(a_m: float, alpha_rad: float, d_m: float, theta_rad: float) -> np.ndarray:
-    """Standard (Spong) DH: Rz(theta) Tz(d) Tx(a) Rx(alpha), frame i in frame i-1, in closed form
-    on scalars (the servo calls it seven times per 2 ms cycle)."""
-    ct, st, ca, sa = math.cos(theta_rad), math.sin(theta_rad), math.cos(alpha_rad), math.sin(alpha_rad)
-    return np.array([
-        [ct, -st * ca, st * sa, a_m * ct],
-        [st, ct * ca, -ct * sa, a_m * st],
-        [0.0, sa, ca, d_m],
-        [0.0, 0.0, 0.0, 1.0],
-    ])
