@@ -11,8 +11,6 @@
 # Services that later issues add, each `command: ["ait", "run", NAME]` with a heartbeat
 # healthcheck like monitor's:
 #   subject     simulated BCI user
-#   decoder     BCI decoder (OLE or Kalman) to 4-D commands
-#   teleop      keyboard / gamepad / scripted input instead of a BCI
 #   perception  segmentation, template matching, ICP, tracking
 #   assist      intent inference and arbitration (AIT or direct control)
 #   trials      the experimenter: scenes, instructions, scores
@@ -76,6 +74,35 @@ services:
     command: ["ait", "run", "monitor"]
     healthcheck:
       test: ["CMD", "ait", "health", "monitor", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 5s
+      retries: 3
+
+  decoder:
+    <<: *service
+    # NEURAL_BINS to USER_COMMAND. It refuses to start without its decoder file, which calibration
+    # writes: `python scripts/make_decoder.py decoders/subject_1.npz` (/rig/decoders in the container,
+    # ./decoders under `ait rig up`); for subject 2, also --set expected_channels=384
+    command: ["ait", "run", "decoder", "--set", "decoder_path=decoders/subject_1.npz"]
+    volumes:
+      - ./decoders:/rig/decoders:ro
+    healthcheck:
+      test: ["CMD", "ait", "health", "decoder", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 10s
+      retries: 3
+
+  teleop:
+    <<: *service
+    # scripted USER_COMMAND instead of a BCI: run it or subject + decoder, not both
+    # (`ait rig up --except teleop`, or `--except decoder` until the subject lands)
+    command: ["ait", "run", "teleop", "--set", "script_path=teleop/reach_and_grasp.yaml"]
+    volumes:
+      - ./teleop:/rig/teleop:ro
+    healthcheck:
+      test: ["CMD", "ait", "health", "teleop", "--timeout-s", "3"]
       interval: 10s
       timeout: 5s
       start_period: 5s

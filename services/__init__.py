@@ -8,9 +8,11 @@ import importlib
 
 REGISTRY: dict[str, str] = {
     "camera": "ait.services.camera:Camera",
+    "decoder": "ait.services.decoder:Decoder",
     "emulator": "ait.services.emulator:Emulator",
     "monitor": "ait.services.monitor:Monitor",
     "servo": "ait.services.servo:Servo",
+    "teleop": "ait.services.teleop:Teleop",
 }
 
 

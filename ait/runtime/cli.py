@@ -97,7 +97,8 @@ def _services(args) -> int:
         for channel in cls.outputs:
             print(f"  out  {channel}")
         for task in cls.periodic:
-            print(f"  task {task.method} @ {task.hz:g} Hz")
+            rate = f"parameter {task.hz}" if isinstance(task.hz, str) else f"{task.hz:g} Hz"
+            print(f"  task {task.method} @ {rate}")
         for pname, ptype, default, doc in describe(cls.Params):
             print(f"  param {pname} ({ptype}; default {default!r}): {doc}")
     return 0

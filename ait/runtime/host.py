@@ -82,10 +82,11 @@ class ServiceHost:
         self.ctx = ServiceContext(self, rng, self.log)
         self.service = service_cls(params, self.ctx)
         self._handlers = {ch: (t, getattr(self.service, h)) for ch, (t, h) in self._inputs.items()}
-        self.task_stats = [TaskStats(p.method, p.hz) for p in service_cls.periodic]
+        periodic = [task.at_rate_of(params) for task in service_cls.periodic]
+        self.task_stats = [TaskStats(p.method, p.hz) for p in periodic]
         self.timers = [
             *(Timer(p.method, p.period_us, self._task_runner(getattr(self.service, p.method), stats), stats)
-              for p, stats in zip(service_cls.periodic, self.task_stats)),
+              for p, stats in zip(periodic, self.task_stats)),
             Timer(HEARTBEAT_CHANNEL, HEARTBEAT_PERIOD_US, lambda now, dt, lateness: self.heartbeat(now),
                   TaskStats(HEARTBEAT_CHANNEL, 1e6 / HEARTBEAT_PERIOD_US)),
         ]

@@ -13,6 +13,8 @@ the method that handles it), the channels it writes and its periodic tasks::
         def on_target(self, msg, now): ...     # now: runtime-clock utime (int, us)
         def step(self, now, dt): ...           # dt: s since the previous run
 
+A task whose rate is a parameter names it instead: ``Periodic("tick", hz="rate_hz")``.
+
 The runtime (real time or lockstep) reads those declarations, decodes and validates messages before
 handlers see them, and passes time in. Services reach the outside only through ``self.ctx``:
 ``publish``, a seeded ``rng``, a ``log``, ``metrics`` for the heartbeat, ``set_state`` and
@@ -20,7 +22,7 @@ handlers see them, and passes time in. Services reach the outside only through `
 """
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import ClassVar, Protocol
 
 import numpy as np
@@ -39,14 +41,19 @@ class Input:
 
 @dataclass(frozen=True)
 class Periodic:
-    """A periodic task: the method named ``method`` runs at ``hz`` on absolute deadlines."""
+    """A periodic task: the method named ``method`` runs at ``hz`` on absolute deadlines; ``hz`` is
+    a rate, or the name of the parameter that gives it."""
 
     method: str
-    hz: float
+    hz: float | str
 
     def __post_init__(self):
-        if not self.hz > 0:
+        if not isinstance(self.hz, str) and not self.hz > 0:
             raise ValueError(f"periodic task {self.method}: rate must be positive, got {self.hz}")
+
+    def at_rate_of(self, params) -> "Periodic":
+        """This task with its rate read from ``params`` when the declaration names a parameter."""
+        return Periodic(self.method, getattr(params, self.hz)) if isinstance(self.hz, str) else self
 
     @property
     def period_us(self) -> int:
@@ -109,7 +116,10 @@ class Service:
             _channel(cls, name)
         for task in cls.periodic:
             _method(cls, task.method)
-            task.period_us  # noqa: B018 - raises on a rate that is not a whole number of us
+            if isinstance(task.hz, str) and task.hz not in {f.name for f in fields(cls.Params)}:
+                raise ValueError(f"{cls.__qualname__}: task {task.method} takes its rate from {task.hz!r}, "
+                                 f"which is not one of its parameters")
+            task.at_rate_of(cls.Params()).period_us  # noqa: B018 - raises on a rate not a whole number of us
         if not getattr(cls, "name", ""):
             raise ValueError(f"{cls.__qualname__} declares no name")
 

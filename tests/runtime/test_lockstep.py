@@ -1,9 +1,10 @@
 import hashlib
+from dataclasses import dataclass
 
 import pytest
 
 from ait import msgs
-from ait.runtime import Lockstep
+from ait.runtime import Lockstep, Periodic, Service, param
 from ait.runtime.lockstep import DEFAULT_START_UTIME
 from tests.fixtures.services import NoisyFilter, NoisySource, Pinger, Ponger, RateProbe, user_command
 
@@ -24,6 +25,39 @@ def test_a_rate_that_is_not_a_whole_number_of_microseconds_is_refused():
 
     with pytest.raises(ValueError, match="not a whole number of microseconds"):
         Periodic("bins", hz=33.0).period_us
+
+
+@dataclass(frozen=True)
+class TickerParams:
+    rate_hz: float = param(100.0, "ticks per second")
+
+
+class Ticker(Service):
+    """Ticks at the rate its parameters give."""
+
+    name = "ticker"
+    Params = TickerParams
+    periodic = (Periodic("tick", hz="rate_hz"),)
+
+    def tick(self, now, dt):
+        self.ctx.metrics["dt_s"] = dt
+
+
+def test_a_rate_named_by_a_parameter_is_read_from_the_parameters_and_checked():
+    with Lockstep() as sim:
+        ticker = sim.add(Ticker, TickerParams(rate_hz=250.0))
+        sim.run_for(0.01)
+    assert ticker.ctx.metrics["dt_s"] == 0.004
+    with pytest.raises(ValueError, match="33.0 Hz is a period of 30303.030 us, not a whole number"):
+        Lockstep().add(Ticker, TickerParams(rate_hz=33.0))
+
+    class Misnamed(Ticker):
+        """Names a rate parameter it does not have."""
+
+        periodic = (Periodic("tick", hz="rate"),)
+
+    with pytest.raises(ValueError, match="takes its rate from 'rate', which is not one of its parameters"):
+        Misnamed.check_declarations()
 
 
 def test_messages_are_delivered_in_publication_order_at_the_time_of_publication():

@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""Calibrates a decoder on a simulated subject and writes it for the decoder service.
+
+Runs the two-step calibration (``ait.bci.calibration.simulate_calibration``) for a subject profile
+and a session seed, then writes the step-2 OLE decoder to OUT and its held-out report beside it
+(OUT with the suffix ``.report.yaml``): per-axis r and R^2 of both steps. Run the decoder with
+``ait run decoder --set decoder_path=OUT --set expected_channels=N`` (N: the profile's channels).
+
+Usage: python scripts/make_decoder.py OUT [--profile subject_1] [--seed 0]
+"""
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ait.bci.calibration import Report, simulate_calibration
+from ait.bci.population import PROFILES
+
+AXES = ("vx", "vy", "vz", "grasp")
+
+
+def report_path(decoder_path: Path) -> Path:
+    return decoder_path.with_suffix(".report.yaml")
+
+
+def summary(report: Report) -> dict:
+    return {"correlation": dict(zip(AXES, np.round(report.correlation, 3).tolist())),
+            "r_squared": dict(zip(AXES, np.round(report.r_squared, 3).tolist()))}
+
+
+def main() -> None:
+    profiles = {profile.name: profile for profile in PROFILES}
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", type=Path, help="decoder file to write (.npz)")
+    parser.add_argument("--profile", choices=profiles, default="subject_1")
+    parser.add_argument("--seed", type=int, default=0, help="the calibration session")
+    args = parser.parse_args()
+
+    profile = profiles[args.profile]
+    result = simulate_calibration(profile, np.random.default_rng(args.seed))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    result.step2_decoder.save(args.out)
+    report = {"profile": profile.name, "seed": args.seed, "kind": result.step2_decoder.kind,
+              "channels": profile.n_channels, "step1": summary(result.step1), "step2": summary(result.step2)}
+    report_path(args.out).write_text(yaml.safe_dump(report, sort_keys=False))
+    print(yaml.safe_dump(report, sort_keys=False), end="")
+    print(f"decoder in {args.out}, report in {report_path(args.out)}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,3 @@
+from ait.services.teleop.service import Teleop
+
+__all__ = ["Teleop"]

@@ -1,0 +1,151 @@
+import logging
+import subprocess
+import sys
+from pathlib import Path
+
+import lcm
+import numpy as np
+import pytest
+import yaml
+
+from ait import msgs
+from ait.bci.decoder import DecoderFileError
+from ait.bci.population import SUBJECT_1, SUBJECT_2, Population, session, threshold_crossings
+from ait.runtime import Lockstep, ParamError
+from ait.services.decoder import Decoder
+from ait.services.decoder.service import DecoderParams, command
+from ait.validation import validate
+
+REPO = Path(__file__).resolve().parents[3]
+PROFILE = SUBJECT_1
+BIN_US = round(PROFILE.bin_s * 1e6)
+SETTLE_BINS = 20  # 0.6 s: the 450 ms smoothing window has filled
+
+
+@pytest.fixture(scope="module")
+def decoder_path(tmp_path_factory) -> Path:
+    """A decoder for PROFILE, written by the script an operator uses."""
+    path = tmp_path_factory.mktemp("decoders") / "subject_1.npz"
+    subprocess.run([sys.executable, str(REPO / "scripts" / "make_decoder.py"), str(path), "--seed", "3"],
+                   check=True, capture_output=True)
+    return path
+
+
+def neural_bins(index: int, end_utime: int, counts: np.ndarray) -> msgs.neural_bins_t:
+    msg = msgs.neural_bins_t()
+    msg.utime, msg.bin_index = end_utime, index
+    msg.bin_width_us, msg.bin_start_utime = BIN_US, end_utime - BIN_US
+    msg.num_channels = counts.size
+    msg.counts = counts.astype("<i2").tobytes()
+    msg.counts_size = len(msg.counts)
+    return msg
+
+
+def publish_bins(sim: Lockstep, profile, velocity_m_s, n_bins: int, seed: int = 0) -> None:
+    """Bins of a new session of ``profile``'s implant, intending ``velocity_m_s``, at the bin rate."""
+    rng = np.random.default_rng(seed)
+    population = session(Population.from_profile(profile, np.random.default_rng(profile.seed)), rng)
+    sim.start()
+    for index in range(n_bins):
+        sim.run_until(sim.now + BIN_US)
+        sim.publish("NEURAL_BINS", neural_bins(index, sim.now, threshold_crossings(
+            population, np.asarray(velocity_m_s), profile.bin_s, rng)))
+
+
+def collect(sim: Lockstep, channel: str, msg_type) -> list:
+    received = []
+    sim.tap(channel, lambda channel, data, now: received.append(msg_type.decode(data)))
+    return received
+
+
+def test_the_calibration_script_writes_a_decoder_and_its_report(decoder_path):
+    report = yaml.safe_load(decoder_path.with_suffix(".report.yaml").read_text())
+    assert (report["profile"], report["kind"], report["channels"]) == ("subject_1", "ole", 192)
+    assert report["step2"]["correlation"].keys() == {"vx", "vy", "vz", "grasp"}
+
+
+def metrics(beat: msgs.heartbeat_t) -> dict[str, float]:
+    return dict(zip(beat.metric_names, beat.metric_values))
+
+
+def test_one_command_per_bin_toward_the_intended_direction(decoder_path):
+    intended = np.array([0.06, -0.08, 0.05, 0.0])  # m/s, grasp held
+    with Lockstep(seed=1) as sim:
+        sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
+        bins = collect(sim, "NEURAL_BINS", msgs.neural_bins_t)
+        commands = collect(sim, "USER_COMMAND", msgs.user_command_t)
+        beats = collect(sim, "HEARTBEAT", msgs.heartbeat_t)
+        publish_bins(sim, PROFILE, intended, n_bins=120)
+        sim.run_for(1.0)
+        beat = beats[-1]
+    assert [c.utime for c in commands] == [b.utime for b in bins] and {c.source for c in commands} == {"decoder"}
+    mean_velocity = np.mean([c.velocity for c in commands[SETTLE_BINS:]], axis=0)
+    cosine = mean_velocity @ intended[:3] / np.linalg.norm(mean_velocity) / np.linalg.norm(intended[:3])
+    assert cosine > np.cos(np.radians(20))
+    assert beat.state == msgs.heartbeat_t.STATE_RUNNING
+    assert (metrics(beat)["bins_decoded"], metrics(beat)["bins_refused"]) == (120, 0)
+
+
+def test_bins_of_another_array_configuration_are_refused_with_a_degraded_heartbeat(decoder_path, caplog):
+    with Lockstep() as sim:
+        sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
+        commands = collect(sim, "USER_COMMAND", msgs.user_command_t)
+        beats = collect(sim, "HEARTBEAT", msgs.heartbeat_t)
+        with caplog.at_level(logging.WARNING):
+            publish_bins(sim, SUBJECT_2, np.zeros(4), n_bins=40)
+            sim.run_for(1.0)
+        beat = beats[-1]
+    assert commands == []
+    assert beat.state == msgs.heartbeat_t.STATE_DEGRADED
+    assert "refusing bins: bin has shape (384,), the decoder expects (192,)" in beat.detail
+    assert metrics(beat)["bins_refused"] == 40
+    assert sum("refusing bins" in r.getMessage() for r in caplog.records) == 1, "logged once"
+
+
+@pytest.mark.parametrize("params, error, message", [
+    (dict(decoder_path=""), ParamError, "decoder_path is empty"),
+    (dict(decoder_path="missing.npz"), DecoderFileError, "missing.npz: not a readable decoder file"),
+    (dict(expected_channels=384), DecoderFileError, "calibrated for 192 channels, but the incoming bins have 384"),
+    (dict(kind="kalman"), DecoderFileError, "is a ole decoder, expected kalman"),
+    (dict(kind="lda"), ParamError, "kind 'lda' is not one of ole, kalman"),
+], ids=["empty path", "missing file", "channel count", "kind", "unknown kind"])
+def test_a_decoder_it_cannot_use_is_refused_at_start(decoder_path, params, error, message):
+    with Lockstep() as sim:
+        sim.add(Decoder, DecoderParams(**{"decoder_path": str(decoder_path), **params}))
+        with pytest.raises(error, match=message):
+            sim.start()
+
+
+def test_an_unreadable_file_is_refused_at_start(tmp_path):
+    path = tmp_path / "garbage.npz"
+    path.write_bytes(b"not a decoder")
+    with Lockstep() as sim:
+        sim.add(Decoder, DecoderParams(decoder_path=str(path)))
+        with pytest.raises(DecoderFileError, match="garbage.npz: not a readable decoder file"):
+            sim.start()
+
+
+def test_commands_are_clipped_to_the_contract():
+    msg = command(1, np.array([30.0, -40.0, 0.0, 7.0]))
+    validate(msg)
+    assert np.linalg.norm(msg.velocity) == pytest.approx(2.0)
+    assert np.allclose(msg.velocity, [1.2, -1.6, 0.0]) and msg.grasp_velocity == 1.0
+
+
+def test_replaying_the_recorded_bins_gives_the_recorded_commands_bit_for_bit(decoder_path, tmp_path):
+    record = tmp_path / "run.lcmlog"
+    with Lockstep(seed=4, record=record) as sim:
+        sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
+        publish_bins(sim, PROFILE, [0.0, 0.1, 0.0, 0.5], n_bins=60)
+    events = list(lcm.EventLog(str(record), "r"))
+    recorded = [e.data for e in events if e.channel == "USER_COMMAND"]
+
+    replayed = []
+    with Lockstep(seed=5) as sim:
+        sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
+        sim.tap("USER_COMMAND", lambda channel, data, now: replayed.append(data))
+        sim.start()
+        for event in (e for e in events if e.channel == "NEURAL_BINS"):
+            sim.run_until(event.timestamp)
+            sim.publish("NEURAL_BINS", event.data)
+    assert len(recorded) == 60 and replayed == recorded
