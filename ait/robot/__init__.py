@@ -15,8 +15,8 @@ import importlib
 _MODULE_OF = {
     **dict.fromkeys(("DEFAULT_DESCRIPTION_PATH", "RobotDescription", "RobotDescriptionError", "load_description"),
                     "description"),
-    **dict.fromkeys(("elbow_position", "flange_pose", "grasp_pose", "gravity_torques", "jacobian", "link_frames",
-                     "point_jacobian", "potential_energy"), "kinematics"),
+    **dict.fromkeys(("elbow_position", "flange_pose", "frames_gravity_torques", "grasp_pose", "gravity_torques",
+                     "jacobian", "link_frames", "point_jacobian", "potential_energy"), "kinematics"),
     **dict.fromkeys(("ARM_JOINTS", "FINGER_LINKS", "FT_JOINT", "GRASP_LINK", "HAND_JOINTS", "INNER_JOINTS",
                      "OUTER_JOINTS", "PALM_LINK", "SPREAD_JOINTS"), "links"),
     **dict.fromkeys(("DEFAULT_URDF_PATH", "urdf_text", "write_urdf"), "urdf"),

@@ -22,24 +22,22 @@ from ait.robot.links import FLANGE_LINK, GRASP_LINK, carried_inertial, rest_tran
 from ait.robot.transforms import translation
 
 STANDARD_GRAVITY_M_S2 = 9.81
+_NEXT, _AFTER_NEXT = np.array([1, 2, 0]), np.array([2, 0, 1])  # the index arrays of a cross product, made once
 
 
 def link_frames(desc: RobotDescription, q) -> np.ndarray:
-    """``frame2world`` for DH frames 0..7, shape (8, 4, 4)."""
-    q = _joint_vector(q)
+    """``frame2world`` for DH frames 0..7, shape (8, 4, 4); for joint vectors (n, 7), shape (n, 8, 4, 4),
+    at about the cost of one (the servo needs the frames of its reference and of the arm at 500 Hz)."""
+    q = _joint_vectors(q)
     model = _model(desc)
-    # the seven standard DH transforms Rz(q) Tz(d) Tx(a) Rx(alpha) at once (the servo needs them at 500 Hz)
-    cos_q, sin_q = np.cos(q), np.sin(q)
-    steps = model.dh_template.copy()
-    steps[:, 0, 0], steps[:, 1, 0] = cos_q, sin_q
-    steps[:, 0, 1], steps[:, 1, 1] = -sin_q * model.cos_alpha, cos_q * model.cos_alpha
-    steps[:, 0, 2], steps[:, 1, 2] = sin_q * model.sin_alpha, -cos_q * model.sin_alpha
-    steps[:, 0, 3], steps[:, 1, 3] = model.a_m * cos_q, model.a_m * sin_q
-    frames = np.empty((N_ARM_JOINTS + 1, 4, 4))
+    angles = q.reshape(-1, N_ARM_JOINTS).T[..., None, None]  # (7, n, 1, 1): joints first, frames[i] a plain index
+    steps = np.cos(angles) * model.dh_cos + np.sin(angles) * model.dh_sin + model.dh_fixed
+    frames = np.empty((N_ARM_JOINTS + 1, angles.shape[1], 4, 4))
     frames[0] = model.frame0
     for i in range(N_ARM_JOINTS):
-        frames[i + 1] = frames[i] @ steps[i]
-    return frames
+        np.matmul(frames[i], steps[i], out=frames[i + 1])
+    frames = frames.swapaxes(0, 1)
+    return frames[0] if q.ndim == 1 else frames
 
 
 def flange_pose(desc: RobotDescription, q) -> np.ndarray:
@@ -69,36 +67,40 @@ def jacobian(desc: RobotDescription, q, point: str = "grasp") -> np.ndarray:
 
 def gravity_torques(desc: RobotDescription, q, g: float = STANDARD_GRAVITY_M_S2,
                     payload_kg: float = 0.0) -> np.ndarray:
-    """Joint torques (7,) N m that hold the arm against gravity: sum of J_com_i^T m_i g z.
+    """Joint torques (7,) N m that hold the arm against gravity: sum of J_com_i^T m_i g z."""
+    return frames_gravity_torques(desc, link_frames(desc, q), g, payload_kg)
+
+
+def frames_gravity_torques(desc: RobotDescription, frames: np.ndarray, g: float = STANDARD_GRAVITY_M_S2,
+                           payload_kg: float = 0.0) -> np.ndarray:
+    """``gravity_torques`` from the DH frames 0..7 (``link_frames``), for a controller that has them already.
 
     Joint j carries every mass outboard of it, so its torque is the z component of
-    z_{j-1} x (first moment - carried mass * o_{j-1}), with cumulative sums from the tip.
+    z_{j-1} x (first moment - carried mass * o_{j-1}), with the moments and masses summed from the tip.
     """
-    frames = link_frames(desc, q)
-    masses, moments = _link_masses(desc, frames, payload_kg)
-    carried_mass, carried_moment = np.cumsum(masses[::-1])[::-1], np.cumsum(moments[::-1], axis=0)[::-1]
+    carried = _model(desc).outboard_sums @ _first_moments(desc, frames, payload_kg)
     axes = frames[:-1, :3, 2]
-    arms = carried_moment - carried_mass[:, None] * frames[:-1, :3, 3]
+    arms = carried[:, :3] - carried[:, 3:] * frames[:-1, :3, 3]
     return g * (axes[:, 0] * arms[:, 1] - axes[:, 1] * arms[:, 0])
 
 
 def potential_energy(desc: RobotDescription, q, g: float = STANDARD_GRAVITY_M_S2,
                      payload_kg: float = 0.0) -> float:
     """Gravitational potential energy (J) above the world origin; ``gravity_torques`` is its gradient."""
-    _, moments = _link_masses(desc, link_frames(desc, q), payload_kg)
-    return g * float(moments[:, 2].sum())
+    return g * float(_first_moments(desc, link_frames(desc, q), payload_kg)[:, 2].sum())
 
 
 @dataclass(frozen=True, eq=False)
 class _Model:
     grasp2flange: np.ndarray  # (4, 4)
-    masses_kg: np.ndarray  # (7,): link i; link 7 with the sensor and hand it carries
-    coms_m: np.ndarray  # (7, 3): centre of mass of each, in DH frame i
+    first_moments: np.ndarray  # (7, 4): m_i (com_i, 1) kg m, kg in DH frame i; link 7 with the sensor and hand
+    payload_moment: np.ndarray  # (7, 4): the same for 1 kg at the grasp frame (on link 7)
+    outboard_sums: np.ndarray  # (7, 7): row j sums links j..7, what joint j carries
     frame0: np.ndarray  # (4, 4): DH frame 0 in the world
-    a_m: np.ndarray  # (7,) DH a
-    cos_alpha: np.ndarray  # (7,)
-    sin_alpha: np.ndarray  # (7,)
-    dh_template: np.ndarray  # (7, 4, 4): the joint-independent entries of each DH transform
+    # the standard DH transforms Rz(q) Tz(d) Tx(a) Rx(alpha) are cos q dh_cos + sin q dh_sin + dh_fixed, (7, 1, 4, 4)
+    dh_cos: np.ndarray
+    dh_sin: np.ndarray
+    dh_fixed: np.ndarray
 
 
 @functools.cache
@@ -108,37 +110,44 @@ def _model(desc: RobotDescription) -> _Model:
     inertials = [shapes_inertial(body.mass_kg, body.shapes) for body in desc.arm.links]
     inertials[-1] = combined([inertials[-1], carried_inertial(links, FLANGE_LINK)])
     a_m, alpha_rad, d_m = desc.arm.dh.T
-    template = np.zeros((N_ARM_JOINTS, 4, 4))
-    template[:, 2, 1], template[:, 2, 2], template[:, 2, 3], template[:, 3, 3] = np.sin(alpha_rad), np.cos(alpha_rad), d_m, 1.0
+    dh_cos, dh_sin, dh_fixed = np.zeros((3, N_ARM_JOINTS, 1, 4, 4))
+    dh_cos[:, 0, 0, 0], dh_sin[:, 0, 1, 0] = 1.0, 1.0
+    dh_sin[:, 0, 0, 1], dh_cos[:, 0, 1, 1] = -np.cos(alpha_rad), np.cos(alpha_rad)
+    dh_sin[:, 0, 0, 2], dh_cos[:, 0, 1, 2] = np.sin(alpha_rad), -np.sin(alpha_rad)
+    dh_cos[:, 0, 0, 3], dh_sin[:, 0, 1, 3] = a_m, a_m
+    dh_fixed[:, 0, 2, 1], dh_fixed[:, 0, 2, 2], dh_fixed[:, 0, 2, 3], dh_fixed[:, 0, 3, 3] = (
+        np.sin(alpha_rad), np.cos(alpha_rad), d_m, 1.0)
+    grasp2flange = rest_transforms(links, FLANGE_LINK)[GRASP_LINK]
+    payload_moment = np.zeros((N_ARM_JOINTS, 4))
+    payload_moment[-1] = grasp2flange[:, 3]
     return _Model(
-        grasp2flange=rest_transforms(links, FLANGE_LINK)[GRASP_LINK],
-        masses_kg=np.array([inertial.mass_kg for inertial in inertials]),
-        coms_m=np.array([inertial.com_m for inertial in inertials]),
+        grasp2flange=grasp2flange,
+        first_moments=np.array([inertial.mass_kg * np.append(inertial.com_m, 1.0) for inertial in inertials]),
+        payload_moment=payload_moment,
+        outboard_sums=np.triu(np.ones((N_ARM_JOINTS, N_ARM_JOINTS))),
         frame0=translation((0.0, 0.0, desc.arm.j1_height_m)),
-        a_m=a_m, cos_alpha=np.cos(alpha_rad), sin_alpha=np.sin(alpha_rad), dh_template=template,
+        dh_cos=dh_cos, dh_sin=dh_sin, dh_fixed=dh_fixed,
     )
 
 
-def _link_masses(desc: RobotDescription, frames: np.ndarray, payload_kg: float) -> tuple[np.ndarray, np.ndarray]:
-    """Mass (7,) kg of each link, the payload on link 7, and its first moment (7, 3) kg m in the world."""
+def _first_moments(desc: RobotDescription, frames: np.ndarray, payload_kg: float) -> np.ndarray:
+    """Each link's first moment and mass, m_i (com_i, 1) (7, 4) kg m and kg in the world, the payload on link 7:
+    homogeneous, so that one product with the frames places them all."""
     model = _model(desc)
-    coms = np.einsum("nij,nj->ni", frames[1:, :3, :3], model.coms_m) + frames[1:, :3, 3]
-    masses, moments = model.masses_kg.copy(), model.masses_kg[:, None] * coms
-    masses[-1] += payload_kg
-    moments[-1] += payload_kg * (frames[-1] @ model.grasp2flange)[:3, 3]
-    return masses, moments
+    moments = model.first_moments + payload_kg * model.payload_moment
+    return (frames[1:] @ moments[:, :, None])[:, :, 0]
 
 
 def point_jacobian(frames: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Geometric Jacobian (6, n) of a point fixed to link n, from DH frames 0..n (``link_frames(...)[:n + 1]``):
     joint j turns about z of frame j-1. For a controller that has the frames already."""
     axes, arms = frames[:-1, :3, 2].T, point[:, None] - frames[:-1, :3, 3].T
-    linear = axes[[1, 2, 0]] * arms[[2, 0, 1]] - axes[[2, 0, 1]] * arms[[1, 2, 0]]  # axes x arms; np.cross is slow
+    linear = axes[_NEXT] * arms[_AFTER_NEXT] - axes[_AFTER_NEXT] * arms[_NEXT]  # axes x arms; np.cross is slow
     return np.vstack([linear, axes])
 
 
-def _joint_vector(q) -> np.ndarray:
+def _joint_vectors(q) -> np.ndarray:
     q = np.asarray(q, dtype=float)
-    if q.shape != (N_ARM_JOINTS,):
-        raise ValueError(f"expected {N_ARM_JOINTS} joint angles, got shape {q.shape}")
+    if q.ndim not in (1, 2) or q.shape[-1] != N_ARM_JOINTS:
+        raise ValueError(f"expected {N_ARM_JOINTS} joint angles (or rows of them), got shape {q.shape}")
     return q

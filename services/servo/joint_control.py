@@ -27,8 +27,8 @@ class JointLoop:
         """Gravity compensation plus the PI output (times ``scale``, per joint), the PI output
         within the PID limits and the sum within the motor limits."""
         pi = self.velocity_gains * (qd_command - qd) + self.integral_torques(reference_lead)
-        pi = np.clip(scale * pi, -self.pid_limits, self.pid_limits)
-        return np.clip(gravity + pi, -self.motor_limits, self.motor_limits)
+        pi = (scale * pi).clip(-self.pid_limits, self.pid_limits)
+        return (gravity + pi).clip(-self.motor_limits, self.motor_limits)
 
 
 class StallDetector:
@@ -51,10 +51,11 @@ class StallDetector:
     def update(self, integral_torques: np.ndarray, qd_desired: np.ndarray, dt: float) -> np.ndarray:
         """Called every control step; returns the joints that recovered in it (their references
         should be set back to the measured positions)."""
-        recovered = self.stalled & (qd_desired * self.direction < -self.release_rad_s)
+        stalled = self.stalled
+        recovered = stalled & (qd_desired * self.direction < -self.release_rad_s)
         self.direction[recovered] = 0
-        newly = ~self.stalled & (np.abs(integral_torques) > self.thresholds)
+        newly = (~stalled | recovered) & (np.abs(integral_torques) > self.thresholds)  # free, or just freed
         self.direction[newly] = np.sign(integral_torques[newly])
         step = dt / self.ramp_s
-        self.scale = np.clip(np.where(self.stalled, self.scale - step, self.scale + step), 0.0, 1.0)
+        self.scale = (self.scale + np.where(self.stalled, -step, step)).clip(0.0, 1.0)
         return recovered

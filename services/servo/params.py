@@ -43,5 +43,9 @@ class ServoParams:
     stall_fraction: float = param(0.6, "a joint stalls when its integral torque passes this share of its PID limit")
     stall_ramp_s: float = param(0.5, "a stalled joint's controller torque ramps down (and back up) over this time")
     stall_release_rad_s: float = param(0.02, "a stalled joint recovers once commanded this fast away from the stall")
+    # payload
+    grip_contact_n: float = param(1.0, "a finger touches the held object when its pad presses this hard")
+    grip_fingers: int = param(2, "the hand holds an object when this many fingers touch it")
+    max_payload_kg: float = param(2.0, "the payload read at a grasp is capped at this")
     # deadman
     deadman_timeout_s: float = param(0.15, "stop when no valid target came for this long")

@@ -11,7 +11,7 @@ arm follow, and stalled joints let go. The algorithms live in their own modules;
 import numpy as np
 
 from ait import msgs
-from ait.robot import flange_pose, grasp_pose, gravity_torques, link_frames, load_description, point_jacobian
+from ait.robot import flange_pose, frames_gravity_torques, grasp_pose, link_frames, load_description, point_jacobian
 from ait.runtime import Input, Periodic, Service
 from ait.services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
 from ait.services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
@@ -20,7 +20,8 @@ from ait.services.servo.joint_control import JointLoop, StallDetector
 from ait.services.servo.limits import clip_to_box, clip_to_joint_range, limit_acceleration, scale_to_speed_limits
 from ait.services.servo.nullspace import away_from_table, toward_pose
 from ait.services.servo.params import ServoParams
-from ait.services.servo.task_space import damped_least_squares, nullspace_projector
+from ait.services.servo.payload import Payload
+from ait.services.servo.task_space import joint_velocities
 
 CONTROL_PERIOD_S = 0.002  # WAM_STATE's period: the first step's dt
 
@@ -34,6 +35,7 @@ class Servo(Service):
         Input("SERVO_TARGET", "on_target"),
         Input("WAM_STATE", "on_wam_state"),
         Input("WAM_FT", "on_wam_ft"),
+        Input("HAND_STATE", "on_hand_state"),
     )
     outputs = ("WAM_COMMAND", "HAND_COMMAND")
     periodic = (Periodic("publish_hand", hz=50.0),)
@@ -59,6 +61,8 @@ class Servo(Service):
         self.target_us = 0
         self.refusing = False
         self.sensor_force = np.zeros(3)
+        self.payload = Payload(p.grip_contact_n, p.grip_fingers, p.max_payload_kg)
+        self.arm_flange_rotation: np.ndarray | None = None  # of the measured arm, to read the F/T at a grasp
         self.q_ref: np.ndarray | None = None
         self.last_state_us: int | None = None
         self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0)
@@ -82,6 +86,10 @@ class Servo(Service):
     def on_wam_ft(self, msg: msgs.wam_ft_t, now: int) -> None:
         self.sensor_force = np.array(msg.force)
 
+    def on_hand_state(self, msg: msgs.hand_state_t, now: int) -> None:
+        if self.arm_flange_rotation is not None:  # the F/T cannot be read in the world before the arm is
+            self.payload.update(msg, world_force(self.sensor_force, self.arm_flange_rotation))
+
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
         q, qd = np.array(msg.position), np.array(msg.velocity)
         dt = CONTROL_PERIOD_S if self.last_state_us is None else (now - self.last_state_us) / 1e6
@@ -89,9 +97,11 @@ class Servo(Service):
         if msg.safety != msgs.wam_state_t.SAFETY_ACTIVE or self.q_ref is None:
             self._anchor(q)  # idle or faulted: the motors do not follow; start again from where the arm is
         self._report_arm(msg)
-        qd_command = self._joint_velocities(q, now, dt)
-        torque = self.loop.torques(qd_command, qd, self.q_ref - q, gravity_torques(self.description, q),
-                                   self.stall.scale)
+        frames, arm_frames = link_frames(self.description, np.array([self.q_ref, q]))  # the reference's, the arm's
+        self.arm_flange_rotation = arm_frames[-1, :3, :3]
+        qd_command = self._joint_velocities(frames, q, now, dt)
+        gravity = frames_gravity_torques(self.description, arm_frames, payload_kg=self.payload.mass_kg)
+        torque = self.loop.torques(qd_command, qd, self.q_ref - q, gravity, self.stall.scale)
         command = msgs.wam_command_t()
         command.utime = now
         command.cause_utime = self.target.cause_utime if self.target else 0
@@ -108,10 +118,9 @@ class Servo(Service):
 
     # --- the control step ---------------------------------------------------------------------------
 
-    def _joint_velocities(self, q: np.ndarray, now: int, dt: float) -> np.ndarray:
-        """The joint velocity command of this step, integrated into the reference."""
+    def _joint_velocities(self, frames: np.ndarray, q: np.ndarray, now: int, dt: float) -> np.ndarray:
+        """The joint velocity command of this step, integrated into the reference (whose DH ``frames`` these are)."""
         p = self.params
-        frames = link_frames(self.description, self.q_ref)
         pose = frames[-1] @ self.grasp2flange
         jac = point_jacobian(frames, pose[:3, 3])
         stopping = self._stopping(now)
@@ -120,22 +129,24 @@ class Servo(Service):
             self.goal_position, self.goal_rotation = pose[:3, 3], pose[:3, :3]
         twist = np.zeros(6) if stopping else self._twist(pose, dt)
         twist[:3] = clip_to_box(pose[:3, 3], twist[:3], *self.box, p.workspace_decel_m_s2, p.workspace_return_per_s)
-        qd = damped_least_squares(jac, twist, self.weights, p.damping_m2)
-        if not stopping:
-            secondary = (toward_pose(self.q_ref, self.description.arm.neutral_rad, p.neutral_gain_per_s)
-                         + away_from_table(frames, p.table_height_m, p.elbow_margin_m, p.elbow_gain_per_m_s))
-            qd += nullspace_projector(jac) @ secondary
-        force = unwanted_force(world_force(self.sensor_force, frames[-1][:3, :3]), self.profile)
-        yielding = yield_velocity(jac[:3], force, p.compliance_gain_rad_s_per_n_m * self.profile.gain_scale)
-        self._move_goals(jac @ yielding * dt)
-        qd += yielding
+        secondary = np.zeros(7) if stopping else (
+            toward_pose(self.q_ref, self.description.arm.neutral_rad, p.neutral_gain_per_s)
+            + away_from_table(frames, p.table_height_m, p.elbow_margin_m, p.elbow_gain_per_m_s))
+        qd = joint_velocities(jac, twist, self.weights, p.damping_m2, secondary)
+        contact = world_force(self.sensor_force, frames[-1][:3, :3]) - self.payload.weight_n
+        force = unwanted_force(contact, self.profile)
+        if force.any():  # inside the deadband, as in most steps, nothing yields
+            yielding = yield_velocity(jac[:3], force, p.compliance_gain_rad_s_per_n_m * self.profile.gain_scale)
+            self._move_goals(jac @ yielding * dt)
+            qd += yielding
         qd = clip_to_joint_range(self.q_ref, qd, *self.joint_range, self.accel_limits, p.workspace_return_per_s)
         qd = scale_to_speed_limits(qd, self.speed_limits)
         recovered = self.stall.update(self.loop.integral_torques(self.q_ref - q), qd, dt)
         self.q_ref[recovered] = q[recovered]  # drop the wound-up lead
         qd = limit_acceleration(qd, self.qd_command, self.accel_limits, dt)
-        qd[self.stall.stalled] = 0.0  # a stalled joint's reference waits where it stalled
-        self.ctx.metrics["stalled_joints"] = int(self.stall.stalled.sum())
+        stalled = self.stall.stalled
+        qd[stalled] = 0.0  # a stalled joint's reference waits where it stalled
+        self.ctx.metrics["stalled_joints"] = int(stalled.sum())
         self.qd_command = qd
         self.q_ref = self.q_ref + qd * dt
         return qd

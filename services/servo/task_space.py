@@ -4,12 +4,19 @@ least squares, and the nullspace in which secondary objectives may move the arm.
 Twists are (6,) world-frame vectors, linear (m/s) then angular (rad/s); rotations are 3x3 matrices.
 """
 
+import math
+
 import numpy as np
+
+
+def length(vector: np.ndarray) -> float:
+    """The Euclidean norm, in floats: on a 3-vector, np.linalg.norm costs several times more."""
+    return math.hypot(*vector.tolist())
 
 
 def clip_norm(vector: np.ndarray, limit: float) -> np.ndarray:
     """``vector`` shortened to at most ``limit`` in length, direction kept."""
-    norm = float(np.linalg.norm(vector))
+    norm = length(vector)
     return vector * (limit / norm) if norm > limit else vector
 
 
@@ -19,23 +26,29 @@ def rotation_error(goal: np.ndarray, current: np.ndarray) -> np.ndarray:
 
 
 def rotated(rotation: np.ndarray, rotation_vector: np.ndarray) -> np.ndarray:
-    """``rotation`` turned further by a world-frame rotation vector (Rodrigues' formula)."""
-    angle = float(np.linalg.norm(rotation_vector))
+    """``rotation`` turned further by a world-frame rotation vector (Rodrigues' formula, cos I + sin K +
+    (1 - cos) k k^T, in floats: numpy's per-call cost dominates on 3x3 matrices at 500 Hz)."""
+    angle = length(rotation_vector)
     if angle == 0.0:
         return rotation
-    k = _skew(rotation_vector / angle)
-    return (np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * k @ k) @ rotation
+    x, y, z = (rotation_vector / angle).tolist()
+    cos, sin = math.cos(angle), math.sin(angle)
+    versed = 1.0 - cos
+    turn = np.array([[cos + versed * x * x, versed * x * y - sin * z, versed * x * z + sin * y],
+                     [versed * x * y + sin * z, cos + versed * y * y, versed * y * z - sin * x],
+                     [versed * x * z - sin * y, versed * y * z + sin * x, cos + versed * z * z]])
+    return turn @ rotation
 
 
 def rotation_vector(rotation: np.ndarray) -> np.ndarray:
-    """The rotation vector (axis x angle, angle in [0, pi]) of a rotation matrix. In numpy rather than
-    scipy: at 500 Hz, scipy's object overhead is a large part of the servo's time."""
-    cos = np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0)
-    twice_sin_axis = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0],
-                               rotation[1, 0] - rotation[0, 1]])
-    sin = np.linalg.norm(twice_sin_axis) / 2.0
+    """The rotation vector (axis x angle, angle in [0, pi]) of a rotation matrix. In floats rather than
+    scipy or numpy: at 500 Hz, their per-call overhead is a large part of the servo's time."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
+    cos = min(max((r00 + r11 + r22 - 1.0) / 2.0, -1.0), 1.0)
+    twice_sin_axis = np.array([r21 - r12, r02 - r20, r10 - r01])
+    sin = length(twice_sin_axis) / 2.0
     if sin > 1e-6:
-        return np.arctan2(sin, cos) * twice_sin_axis / (2.0 * sin)
+        return math.atan2(sin, cos) * twice_sin_axis / (2.0 * sin)
     if cos > 0.0:  # a small angle: the skew part is the vector
         return twice_sin_axis / 2.0
     outer = (rotation + np.eye(3)) / 2.0  # a half turn: axis axis^T
@@ -43,18 +56,18 @@ def rotation_vector(rotation: np.ndarray) -> np.ndarray:
     return np.pi * outer[:, k] / np.sqrt(outer[k, k])
 
 
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+def joint_velocities(jac: np.ndarray, twist: np.ndarray, weights: np.ndarray, damping: float,
+                     secondary: np.ndarray, regularisation: float = 1e-12) -> np.ndarray:
+    """The joint velocities minimising ||J qd - v||^2_W + lambda ||qd||^2 (near a singularity the damping gives
+    up some tracking rather than ask for unbounded joint speeds), plus ``secondary`` projected by I - J^+ J,
+    J^+ = J^T (J J^T)^-1, so that it does not move the end effector (the tiny regularisation only keeps
+    that solve defined at a singularity).
 
-
-def damped_least_squares(jac: np.ndarray, twist: np.ndarray, weights: np.ndarray, damping: float) -> np.ndarray:
-    """Joint velocities minimising ||J qd - v||^2_W + lambda ||qd||^2: near a singularity the damping
-    gives up some tracking rather than asking for unbounded joint speeds."""
+    The least squares is taken in its 6x6 form J^T W (J J^T W + lambda I)^-1 v, so that both systems go to
+    one batched solve: numpy's per-call cost is most of the time here.
+    """
     weighted = jac.T * weights
-    return np.linalg.solve(weighted @ jac + damping * np.eye(jac.shape[1]), weighted @ twist)
-
-
-def nullspace_projector(jac: np.ndarray, regularisation: float = 1e-12) -> np.ndarray:
-    """I - J^+ J, with J^+ = J^T (J J^T)^-1: joint velocities projected by it do not move the end
-    effector (the tiny regularisation only keeps the solve defined at a singularity)."""
-    return np.eye(jac.shape[1]) - jac.T @ np.linalg.solve(jac @ jac.T + regularisation * np.eye(jac.shape[0]), jac)
+    identity = np.eye(jac.shape[0])
+    systems = np.array([jac @ weighted + damping * identity, jac @ jac.T + regularisation * identity])
+    task, moving = np.linalg.solve(systems, np.array([twist, jac @ secondary])[:, :, None])[:, :, 0]
+    return weighted @ task + secondary - jac.T @ moving

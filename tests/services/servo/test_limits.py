@@ -9,7 +9,7 @@ LOWER, UPPER = np.array([0.0, 0.0, 0.0]), np.array([1.0, 1.0, 1.0])
 
 
 def test_braking_speed_stops_on_the_boundary_and_returns_from_beyond():
-    np.testing.assert_allclose(braking_speed(np.array([0.02, 0.0, -0.01]), 1.0, 5.0), [0.2, 0.0, -0.05])
+    np.testing.assert_allclose([braking_speed(d, 1.0, 5.0) for d in (0.02, 0.0, -0.01)], [0.2, 0.0, -0.05])
 
 
 def test_outward_motion_is_cut_at_a_face_and_inward_motion_kept():

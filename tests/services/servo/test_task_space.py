@@ -7,8 +7,7 @@ from scipy.spatial.transform import Rotation
 from ait import msgs
 from ait.robot import jacobian, load_description
 from ait.services.servo.goal import HOLD, POSE, ROTATION, TRANSLATION, VELOCITY, AxisCommand, Gains, follow
-from ait.services.servo.task_space import (clip_norm, damped_least_squares, nullspace_projector, rotated,
-                                           rotation_error, rotation_vector)
+from ait.services.servo.task_space import clip_norm, joint_velocities, rotated, rotation_error, rotation_vector
 
 DESCRIPTION = load_description()
 
@@ -16,9 +15,9 @@ DESCRIPTION = load_description()
 def test_least_squares_of_a_two_link_arm_by_hand():
     jac = np.array([[-1.0, -1.0], [1.0, 0.0]])  # unit links at q = (0, pi/2)
     twist = np.array([0.0, 1.0])
-    np.testing.assert_allclose(damped_least_squares(jac, twist, np.ones(2), 0.0), [1.0, -1.0])
+    np.testing.assert_allclose(joint_velocities(jac, twist, np.ones(2), 0.0, np.zeros(2)), [1.0, -1.0])
     # (J^T J + I)^-1 J^T v = [[3, 1], [1, 2]]^-1 (1, 0) = (2, -1) / 5
-    np.testing.assert_allclose(damped_least_squares(jac, twist, np.ones(2), 1.0), [0.4, -0.2])
+    np.testing.assert_allclose(joint_velocities(jac, twist, np.ones(2), 1.0, np.zeros(2)), [0.4, -0.2])
 
 
 def test_weighted_damped_least_squares_is_the_stacked_least_squares_problem():
@@ -26,17 +25,18 @@ def test_weighted_damped_least_squares_is_the_stacked_least_squares_problem():
     jac, twist, weights, damping = rng.normal(size=(6, 7)), rng.normal(size=6), rng.uniform(0.1, 2, 6), 0.01
     stacked = np.vstack([np.sqrt(weights)[:, None] * jac, np.sqrt(damping) * np.eye(7)])
     expected = np.linalg.lstsq(stacked, np.concatenate([np.sqrt(weights) * twist, np.zeros(7)]), rcond=None)[0]
-    np.testing.assert_allclose(damped_least_squares(jac, twist, weights, damping), expected, atol=1e-12)
+    np.testing.assert_allclose(joint_velocities(jac, twist, weights, damping, np.zeros(7)), expected, atol=1e-12)
 
 
 def test_the_nullspace_projection_leaves_the_task_velocity_unchanged():
     jac = jacobian(DESCRIPTION, DESCRIPTION.arm.neutral_rad)
-    projector = nullspace_projector(jac)
     secondary = np.random.default_rng(4).normal(size=7)
-    qd = damped_least_squares(jac, np.array([0.1, 0.0, -0.05, 0.0, 0.2, 0.0]), np.ones(6), 1e-3)
-    np.testing.assert_allclose(jac @ (qd + projector @ secondary), jac @ qd, atol=1e-10)
-    np.testing.assert_allclose(projector @ projector, projector, atol=1e-9)
-    assert np.linalg.norm(projector @ secondary) > 0.1  # one redundant degree of freedom is left
+    twist = np.array([0.1, 0.0, -0.05, 0.0, 0.2, 0.0])
+    qd = joint_velocities(jac, twist, np.ones(6), 1e-3, np.zeros(7))
+    projected = joint_velocities(jac, twist, np.ones(6), 1e-3, secondary) - qd
+    np.testing.assert_allclose(jac @ (qd + projected), jac @ qd, atol=1e-10)
+    np.testing.assert_allclose(joint_velocities(jac, np.zeros(6), np.ones(6), 1e-3, projected), projected, atol=1e-9)
+    assert np.linalg.norm(projected) > 0.1  # one redundant degree of freedom is left
 
 
 @pytest.mark.parametrize("rotvec", [(0.3, -0.2, 0.1), (0.0, 0.0, 1e-8), (np.pi, 0.0, 0.0), (0.0, 2.0, -2.2)])
