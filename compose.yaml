@@ -12,7 +12,6 @@
 # healthcheck like monitor's:
 #   subject     simulated BCI user
 #   perception  segmentation, template matching, ICP, tracking
-#   assist      intent inference and arbitration (AIT or direct control)
 #   trials      the experimenter: scenes, instructions, scores
 
 name: ait-rig
@@ -56,6 +55,17 @@ services:
       interval: 10s
       timeout: 5s
       start_period: 10s
+      retries: 3
+
+  assist:
+    <<: *service
+    # USER_COMMAND to SERVO_TARGET, once per command; --set mode=dc: the user's velocities as they are
+    command: ["ait", "run", "assist"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "assist", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 5s
       retries: 3
 
   camera:

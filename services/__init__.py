@@ -7,6 +7,7 @@ Installed as ``ait.services``; each service is a module or package here whose cl
 import importlib
 
 REGISTRY: dict[str, str] = {
+    "assist": "ait.services.assist:Assist",
     "camera": "ait.services.camera:Camera",
     "decoder": "ait.services.decoder:Decoder",
     "emulator": "ait.services.emulator:Emulator",

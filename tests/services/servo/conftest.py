@@ -33,13 +33,15 @@ def target(translation=Target.TARGET_HOLD, rotation=Target.TARGET_HOLD, position
 
 
 class ServoRig:
-    """The emulator (neutral start) and the servo; ``drive`` plays targets, ``states`` are the
-    WAM_STATEs received since start."""
+    """The emulator (neutral start), the servo and ``others`` ((class, params) pairs, for what sits
+    upstream of the servo); ``drive`` plays targets, ``states`` are the WAM_STATEs received since
+    start."""
 
-    def __init__(self, servo: ServoParams, emulator: EmulatorParams):
+    def __init__(self, servo: ServoParams, emulator: EmulatorParams, others=()):
         self.sim = Lockstep(seed=1)
         self.rig = Rig(self.sim, self.sim.add(Emulator, emulator))
         self.servo: Servo = self.sim.add(Servo, servo)
+        self.others = [self.sim.add(cls, params) for cls, params in others]
         self.sim.tap("WAM_COMMAND", self.rig._keeper("WAM_COMMAND", msgs.wam_command_t))
         self.sim.start()
 

@@ -1,0 +1,66 @@
+"""Assist in direct control, driving the servo and the emulated WAM (lockstep, real PyBullet)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ait import msgs
+from ait.robot import grasp_pose
+from ait.runtime import Lockstep, ParamError
+from ait.services.assist import Assist
+from ait.services.assist.service import AssistParams
+from ait.services.servo.task_space import rotation_error
+from tests.services.servo.conftest import DESCRIPTION, grasp
+
+COMMAND_PERIOD_S = 0.02
+
+
+def user_command(now: int, velocity=(0.0, 0.0, 0.0), grasp_velocity=0.0) -> msgs.user_command_t:
+    msg = msgs.user_command_t()
+    msg.utime, msg.velocity, msg.grasp_velocity, msg.source = now, velocity, grasp_velocity, "test"
+    return msg
+
+
+def drive(rig, seconds: float, **command) -> None:
+    for _ in range(round(seconds / COMMAND_PERIOD_S)):
+        rig.sim.publish("USER_COMMAND", user_command(rig.sim.now, **command))
+        rig.sim.run_for(COMMAND_PERIOD_S)
+
+
+def test_the_users_velocity_moves_the_hand_with_the_wrist_held_and_the_grasp_closes(assist_rig):
+    rig = assist_rig()
+    drive(rig, 0.3)
+    start = grasp(rig.last())[:3, 3]
+    drive(rig, 2.0, velocity=(0.0, 0.1, 0.0), grasp_velocity=0.5)
+    np.testing.assert_allclose(grasp(rig.last())[:3, 3] - start, [0.0, 0.2, 0.0], atol=0.02)
+    neutral = grasp_pose(DESCRIPTION, DESCRIPTION.arm.neutral_rad)[:3, :3]
+    assert math.degrees(np.linalg.norm(rotation_error(neutral, grasp(rig.last())[:3, :3]))) < 2.0
+    assert min(rig.last("HAND_STATE").inner) > 0.3, "the grasp velocity closes the fingers"
+
+
+def test_a_refused_command_sends_no_target_and_silence_lets_the_deadman_stop_the_arm(assist_rig):
+    rig = assist_rig()
+    targets = []
+    rig.sim.tap("SERVO_TARGET", lambda channel, data, now: targets.append(msgs.servo_target_t.decode(data)))
+    drive(rig, 0.5, velocity=(0.1, 0.0, 0.0))
+    sent = len(targets)
+    rig.sim.publish("USER_COMMAND", user_command(rig.sim.now, velocity=(math.nan, 0.0, 0.0)))
+    rig.sim.publish("USER_COMMAND", user_command(rig.sim.now, velocity=(5.0, 0.0, 0.0)))
+    rig.sim.run_for(0.5)
+    assert len(targets) == sent
+    assert sum(rig.sim.hosts[-1].rejects.values()) == 2
+    hand_speed = np.linalg.norm(grasp(rig.last())[:3, 3] - grasp(rig.states[-51])[:3, 3]) / 0.1
+    assert hand_speed < 0.01, "stopped and holding"
+
+
+@pytest.mark.parametrize("params, message", [
+    (AssistParams(mode="ait"), "mode 'ait' is not one of dc"),
+    (AssistParams(wrist_pose="upside_down"), "wrist_pose 'upside_down' is not one of home, neutral"),
+    (AssistParams(max_angular_speed=0.0), "max_angular_speed must be positive"),
+])
+def test_bad_parameters_are_refused_at_start(params, message):
+    with Lockstep() as sim:
+        sim.add(Assist, params)
+        with pytest.raises(ParamError, match=message):
+            sim.start()
