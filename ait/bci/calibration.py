@@ -106,7 +106,7 @@ def _run_block(population: Population, task: ReachTask, rng: np.random.Generator
     moves by the assisted decoded command, so the ideal velocity depends on how well it decodes.
     """
     bin_s = population.profile.bin_s
-    noise = IntentionNoise(task, bin_s, rng)
+    noise = IntentionNoise(task.intention_noise, task.intention_noise_time_constant_s, bin_s, rng)
     if decoder is not None:
         decoder.reset()
     counts, ideals = [], []

@@ -47,13 +47,17 @@ class ReachTask:
 
 
 class IntentionNoise:
-    """Slow (first-order low-pass) noise on the intended velocity, in m/s and grasp units."""
+    """Slow (first-order low-pass) noise on the intended velocity, in m/s and grasp units: people
+    neither aim nor time perfectly, and their errors wander rather than flicker.
 
-    def __init__(self, task: ReachTask, bin_s: float, rng: np.random.Generator):
-        self._decay = np.exp(-bin_s / task.intention_noise_time_constant_s)
-        self._drive = task.intention_noise * np.sqrt(1.0 - self._decay**2)
+    ``std`` is in normalised units (|u| = 1 at 0.15 m/s) and is the stationary standard deviation.
+    """
+
+    def __init__(self, std: float, time_constant_s: float, bin_s: float, rng: np.random.Generator):
+        self._decay = np.exp(-bin_s / time_constant_s)
+        self._drive = std * np.sqrt(1.0 - self._decay**2)
         self._rng = rng
-        self._noise = task.intention_noise * rng.standard_normal(N_AXES)
+        self._noise = std * rng.standard_normal(N_AXES)
 
     def next(self) -> np.ndarray:
         self._noise = self._decay * self._noise + self._drive * self._rng.standard_normal(N_AXES)
