@@ -1,0 +1,3 @@
+from ait.services.subject.service import Subject
+
+__all__ = ["Subject"]

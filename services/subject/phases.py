@@ -1,0 +1,153 @@
+"""The phases a subject goes through to do what the experimenter asked, judged on what it sees.
+
+A small explicit state machine: each instruction starts in a phase and moves on when the (delayed)
+view says the phase is done: the hand is at the object, the fingers are round it, the object is up,
+over its destination, let go. It also moves back when the view says it went wrong, as a person
+would: hand pushed off the object or closed on nothing, reach again; the object fell, reach for it
+again (a quick re-grasp after a drop within reach, as the paper saw). The goals of each phase are
+where the hand should be and how closed it should be; the control law turns them into velocities.
+"""
+
+from dataclasses import dataclass, field, replace
+from enum import Enum, IntEnum
+
+import numpy as np
+
+
+class Action(IntEnum):
+    """The experimenter's instruction (task_t.ACTION_*)."""
+
+    REST = 0
+    WATCH = 1
+    REACH = 2
+    GRASP_LIFT = 3
+    TRANSPORT = 4
+    RETURN = 5
+
+
+class Phase(Enum):
+    REST = "rest"  # no intended movement
+    WATCH = "watch"  # imagine the movement the arm makes by itself
+    REACH = "reach"  # hand to the goal, hand open
+    GRASP = "grasp"  # close the hand, keeping it on the object
+    LIFT = "lift"  # raise the object
+    TRANSPORT = "transport"  # carry it over its destination
+    RELEASE = "release"  # open the hand
+    RETURN = "return"  # hand back to the rest position
+    HOLD = "hold"  # done: keep the hand where the task left it
+
+
+@dataclass(frozen=True)
+class Task:
+    action: Action
+    object: str = ""  # the object's name in the scene
+    destination_m: np.ndarray = field(default_factory=lambda: np.zeros(3))  # REACH: the hand's goal; TRANSPORT: the object's
+    lift_height_m: float = 0.0  # GRASP_LIFT: how far to raise the object
+
+
+@dataclass(frozen=True)
+class Seen:
+    """The scene as the subject saw it a visual delay ago."""
+
+    hand_m: np.ndarray  # (3,) grasp-frame position, world
+    aperture: float  # 0 open .. 1 closed (mean inner finger angle over its range)
+    objects: dict[str, "SeenObject"]
+
+
+@dataclass(frozen=True)
+class SeenObject:
+    position_m: np.ndarray  # (3,) object frame origin, world (the top grasp's grasp-frame position)
+    touching_hand: bool
+
+
+@dataclass(frozen=True)
+class Plan:
+    """How the subject goes about the tasks: when it takes a phase as done or failed, how high it
+    carries, where it rests. Distances in m, apertures 0 open .. 1 closed."""
+
+    rest_m: tuple[float, float, float]  # RETURN: where the hand goes (the neutral pose's grasp frame)
+    at_object_m: float = 0.03  # close enough to start closing the hand
+    off_object_m: float = 0.06  # the hand drifted this far while closing: open and reach again
+    arrived_m: float = 0.03  # at a lift height or over a destination
+    dropped_m: float = 0.08  # the object this far from the hand and not touching it: it fell
+    open_aperture: float = 0.15  # the hand counts as open below this
+    holding_aperture: float = 0.3  # fingers round the object: touching it and closed past this
+    missed_aperture: float = 0.9  # closed this far without touching: it missed
+    carry_clearance_m: float = 0.05  # TRANSPORT: lift by this, carry this high above the destination
+
+
+@dataclass(frozen=True)
+class State:
+    phase: Phase
+    lift_from_m: np.ndarray | None = None  # where the hand was when the grasp closed
+
+
+@dataclass(frozen=True)
+class Goal:
+    """Where the hand should go (None: no translation intended) and how closed it should be (None:
+    no grasp intended)."""
+
+    position_m: np.ndarray | None
+    aperture: float | None
+
+
+FIRST_PHASE = {Action.REST: Phase.REST, Action.WATCH: Phase.WATCH, Action.REACH: Phase.REACH,
+               Action.GRASP_LIFT: Phase.REACH, Action.TRANSPORT: Phase.REACH, Action.RETURN: Phase.RETURN}
+_CARRYING = (Phase.LIFT, Phase.TRANSPORT, Phase.HOLD)  # with the object in the hand
+
+
+def first_state(task: Task) -> State:
+    return State(FIRST_PHASE[task.action])
+
+
+def next_state(state: State, task: Task, seen: Seen, plan: Plan) -> State:
+    """The phase after this bin's view; only the grasping tasks have more than one."""
+    if task.action not in (Action.GRASP_LIFT, Action.TRANSPORT):
+        return state
+    target = seen.objects.get(task.object)
+    if target is None:
+        return state
+    phase, hand = state.phase, seen.hand_m
+    to_object_m = float(np.linalg.norm(target.position_m - hand))
+    if phase in _CARRYING and not target.touching_hand and to_object_m > plan.dropped_m:
+        return State(Phase.REACH)
+    if phase == Phase.REACH:
+        ready = to_object_m < plan.at_object_m and seen.aperture < plan.open_aperture
+        return State(Phase.GRASP) if ready else state
+    if phase == Phase.GRASP:
+        if target.touching_hand and seen.aperture >= plan.holding_aperture:
+            return State(Phase.LIFT, lift_from_m=hand.copy())
+        missed = seen.aperture >= plan.missed_aperture and not target.touching_hand
+        return State(Phase.REACH) if missed or to_object_m > plan.off_object_m else state
+    goal = goal_of(state, task, seen, plan).position_m
+    arrived = goal is not None and np.linalg.norm(goal - hand) < plan.arrived_m
+    if phase == Phase.LIFT and arrived:
+        return replace(state, phase=Phase.TRANSPORT if task.action == Action.TRANSPORT else Phase.HOLD)
+    if phase == Phase.TRANSPORT and arrived:
+        return replace(state, phase=Phase.RELEASE)
+    if phase == Phase.RELEASE and seen.aperture < plan.open_aperture:
+        return State(Phase.RETURN)
+    return state
+
+
+def goal_of(state: State, task: Task, seen: Seen, plan: Plan) -> Goal:
+    """The hand's goal in this phase."""
+    phase = state.phase
+    if phase in (Phase.REST, Phase.WATCH):
+        return Goal(None, None)
+    if phase == Phase.RETURN:
+        return Goal(np.array(plan.rest_m), 0.0)
+    if task.action == Action.REACH:
+        return Goal(task.destination_m, 0.0)
+    target = seen.objects.get(task.object)
+    if phase in (Phase.REACH, Phase.GRASP):
+        if target is None:  # not in view: stay and wait for it
+            return Goal(seen.hand_m, 0.0)
+        return Goal(target.position_m, 0.0 if phase == Phase.REACH else 1.0)
+    if phase == Phase.LIFT or (phase == Phase.HOLD and task.action == Action.GRASP_LIFT):
+        rise = task.lift_height_m if task.action == Action.GRASP_LIFT else plan.carry_clearance_m
+        return Goal(state.lift_from_m + np.array([0.0, 0.0, rise]), 1.0)
+    if phase == Phase.TRANSPORT:
+        return Goal(task.destination_m + np.array([0.0, 0.0, plan.carry_clearance_m]), 1.0)
+    # RELEASE: open where the hand is
+    return Goal(None, 0.0)

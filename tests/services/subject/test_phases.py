@@ -1,0 +1,105 @@
+import numpy as np
+import pytest
+
+from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, State, Task, first_state, goal_of, \
+    next_state
+
+PLAN = Plan(rest_m=(0.5, 0.0, 0.4))
+CUBE_M = np.array([0.5, 0.1, 0.04])
+DESTINATION_M = np.array([0.5, -0.5, 0.1])
+LIFT = Task(Action.GRASP_LIFT, "cube", lift_height_m=0.1)
+CARRY = Task(Action.TRANSPORT, "cube", destination_m=DESTINATION_M)
+
+
+def seen(hand_m, aperture=0.0, cube_m=CUBE_M, touching=False) -> Seen:
+    return Seen(np.asarray(hand_m, float), aperture, {"cube": SeenObject(np.asarray(cube_m, float), touching)})
+
+
+def after(state: State, task: Task, view: Seen) -> Phase:
+    return next_state(state, task, view, PLAN).phase
+
+
+@pytest.mark.parametrize("action, phase", [
+    (Action.REST, Phase.REST), (Action.WATCH, Phase.WATCH), (Action.REACH, Phase.REACH),
+    (Action.GRASP_LIFT, Phase.REACH), (Action.TRANSPORT, Phase.REACH), (Action.RETURN, Phase.RETURN)])
+def test_each_instruction_starts_in_its_phase(action, phase):
+    assert first_state(Task(action)).phase == phase
+
+
+def test_the_action_values_are_the_messages():
+    from ait import msgs
+    assert {a.name: a.value for a in Action} == {name[7:]: getattr(msgs.task_t, name)
+                                                 for name in dir(msgs.task_t) if name.startswith("ACTION_")}
+
+
+def test_the_hand_closes_only_once_at_the_object_with_the_hand_open():
+    reach = State(Phase.REACH)
+    assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.04, 0.0])) == Phase.REACH, "4 cm away"
+    assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.02, 0.0], aperture=0.5)) == Phase.REACH, "hand not open"
+    assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.02, 0.0])) == Phase.GRASP
+
+
+def test_a_grasp_holds_once_the_fingers_are_round_the_object_and_lifts_from_there():
+    grasp, hand = State(Phase.GRASP), CUBE_M + [0.01, 0.0, 0.0]
+    assert after(grasp, LIFT, seen(hand, aperture=0.5)) == Phase.GRASP, "closed past 0.3 but not touching"
+    assert after(grasp, LIFT, seen(hand, aperture=0.2, touching=True)) == Phase.GRASP, "touching, not closed"
+    lifted = next_state(grasp, LIFT, seen(hand, aperture=0.4, touching=True), PLAN)
+    assert lifted.phase == Phase.LIFT and lifted.lift_from_m == pytest.approx(hand)
+    assert goal_of(lifted, LIFT, seen(hand), PLAN).position_m == pytest.approx(hand + [0, 0, 0.1])
+
+
+def test_a_grasp_pushed_off_the_object_or_closed_on_nothing_is_tried_again():
+    grasp = State(Phase.GRASP)
+    assert after(grasp, LIFT, seen(CUBE_M + [0.07, 0.0, 0.0], aperture=0.2)) == Phase.REACH, "7 cm off"
+    assert after(grasp, LIFT, seen(CUBE_M + [0.05, 0.0, 0.0], aperture=0.2)) == Phase.GRASP, "5 cm: keep at it"
+    assert after(grasp, LIFT, seen(CUBE_M, aperture=0.95)) == Phase.REACH, "closed on nothing"
+
+
+def test_grasp_lift_holds_the_object_up_and_reaches_again_after_a_drop():
+    hand = CUBE_M.copy()
+    lift = State(Phase.LIFT, lift_from_m=hand)
+    up = hand + [0, 0, 0.08]
+    short = hand + [0, 0, 0.06]
+    assert after(lift, LIFT, seen(short, 0.4, cube_m=short, touching=True)) == Phase.LIFT, "4 cm short"
+    hold = next_state(lift, LIFT, seen(hand + [0, 0, 0.075], 0.4, cube_m=up, touching=True), PLAN)
+    assert hold.phase == Phase.HOLD
+    assert goal_of(hold, LIFT, seen(up), PLAN).position_m == pytest.approx(hand + [0, 0, 0.1])
+    assert after(hold, LIFT, seen(up, 0.4, cube_m=up + [0, 0, -0.07], touching=False)) == Phase.HOLD, \
+        "7 cm below the hand: slipping, not yet fallen"
+    assert after(hold, LIFT, seen(up, 0.4, cube_m=CUBE_M, touching=False)) == Phase.REACH, "on the table again"
+
+
+def test_transport_lifts_carries_releases_and_returns():
+    hand = CUBE_M.copy()
+    lift = State(Phase.LIFT, lift_from_m=hand)
+    up = hand + [0, 0, PLAN.carry_clearance_m]
+    carry = next_state(lift, CARRY, seen(up, 0.4, cube_m=up, touching=True), PLAN)
+    assert carry.phase == Phase.TRANSPORT
+    over_m = DESTINATION_M + [0, 0, PLAN.carry_clearance_m]
+    goal = goal_of(carry, CARRY, seen(up), PLAN)
+    assert goal.position_m == pytest.approx(over_m) and goal.aperture == 1.0, "keeps squeezing while carrying"
+    release = next_state(carry, CARRY, seen(over_m + [0.02, 0, 0], 0.4, cube_m=over_m, touching=True), PLAN)
+    assert release.phase == Phase.RELEASE
+    goal = goal_of(release, CARRY, seen(over_m), PLAN)
+    assert goal.position_m is None and goal.aperture == 0.0
+    assert after(release, CARRY, seen(over_m, 0.2, cube_m=over_m, touching=True)) == Phase.RELEASE
+    back = next_state(release, CARRY, seen(over_m, 0.1, cube_m=DESTINATION_M), PLAN)
+    assert back.phase == Phase.RETURN
+    assert goal_of(back, CARRY, seen(over_m), PLAN).position_m == pytest.approx(PLAN.rest_m)
+
+
+def test_reach_and_return_go_to_their_points_and_stay_there():
+    reach = Task(Action.REACH, destination_m=DESTINATION_M)
+    state = first_state(reach)
+    at = seen(DESTINATION_M)
+    assert next_state(state, reach, at, PLAN) == state
+    assert goal_of(state, reach, at, PLAN).position_m == pytest.approx(DESTINATION_M)
+    for action in (Action.REST, Action.WATCH):
+        goal = goal_of(first_state(Task(action)), Task(action), at, PLAN)
+        assert goal.position_m is None and goal.aperture is None, "no intention of its own"
+
+
+def test_an_object_out_of_view_is_waited_for():
+    state, view = State(Phase.REACH), Seen(np.array([0.4, 0.0, 0.3]), 0.0, {})
+    assert next_state(state, LIFT, view, PLAN) == state
+    assert goal_of(state, LIFT, view, PLAN).position_m == pytest.approx(view.hand_m)
