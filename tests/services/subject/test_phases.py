@@ -66,7 +66,8 @@ def test_grasp_lift_holds_the_object_up_and_reaches_again_after_a_drop():
     assert goal_of(hold, LIFT, seen(up), PLAN).position_m == pytest.approx(hand + [0, 0, 0.1])
     assert after(hold, LIFT, seen(up, 0.4, cube_m=up + [0, 0, -0.07], touching=False)) == Phase.HOLD, \
         "7 cm below the hand: slipping, not yet fallen"
-    assert after(hold, LIFT, seen(up, 0.4, cube_m=CUBE_M, touching=False)) == Phase.REACH, "on the table again"
+    assert after(hold, LIFT, seen(hand + [0, 0, 0.1], 0.4, cube_m=CUBE_M, touching=False)) == Phase.REACH, \
+        "10 cm below, on the table again"
 
 
 def test_transport_lifts_carries_releases_and_returns():
