@@ -17,6 +17,7 @@ from pathlib import Path
 
 import yaml
 
+from ait.services.teleop.mapping import Command
 from ait.validation import MAX_USER_SPEED_M_S
 
 FIELDS = ("duration_s", "velocity_m_s", "grasp")
@@ -33,8 +34,7 @@ class ScriptError(ValueError):
 @dataclass(frozen=True)
 class Segment:
     duration_s: float
-    velocity_m_s: tuple[float, float, float]
-    grasp: float  # -1 .. 1, > 0 closes
+    command: Command
 
 
 class Script:
@@ -83,7 +83,7 @@ def _segment(path: Path | str, where: str, item) -> Segment:
         raise ScriptError(path, f"{where}.velocity_m_s", f"faster than the contract's {MAX_USER_SPEED_M_S} m/s")
     if not _is_number(grasp) or not -1.0 <= grasp <= 1.0:
         raise ScriptError(path, f"{where}.grasp", f"expected a number in -1..1, got {grasp!r}")
-    return Segment(float(duration_s), tuple(float(v) for v in velocity_m_s), float(grasp))
+    return Segment(float(duration_s), Command(tuple(float(v) for v in velocity_m_s), float(grasp)))
 
 
 def _is_number(value) -> bool:

@@ -1,27 +1,50 @@
-"""Scripted teleop: USER_COMMAND from a file of timed segments instead of a BCI, to drive the rig
-reproducibly (bench runs, demos, tests of everything downstream of the decoder).
+"""Teleop: USER_COMMAND from a script, a keyboard or a gamepad instead of a BCI, with the decoder's
+meaning (end-effector velocity in m/s, grasp velocity in -1..1), its rate and a source that names
+the device.
 
-The script starts when the service does; each tick sends the segment in force, stamped with the
-tick's time as the input's. At the end the script starts over, or the service falls silent and
-the servo's deadman stops the arm.
+``device=script`` plays a file of timed segments from the service's start (bench runs, demos,
+tests of everything downstream of the decoder); at its end it starts over, or the service falls
+silent and the servo's deadman stops the arm. ``device=keyboard`` and ``device=gamepad`` are read
+once per tick and send what is held at that moment, stamped with the tick's time as the input's;
+nothing held sends zero velocity, so the arm holds still under an attentive operator. A gamepad
+that is unplugged silences the service (the deadman stops the arm) and reports DEGRADED until it
+is back. A device that is missing at start stops the service with the reason.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ait import msgs
 from ait.runtime import ParamError, Periodic, Service, param
-from ait.services.teleop.script import Segment, load_script
+from ait.services.teleop.devices import Gamepad, Keyboard
+from ait.services.teleop.mapping import Command, GamepadLayout, command_from_gamepad, command_from_keys
+from ait.services.teleop.script import load_script
+from ait.validation import MAX_USER_SPEED_M_S
+
+DEVICES = ("script", "keyboard", "gamepad")
 
 
 @dataclass(frozen=True)
 class TeleopParams:
-    script_path: str = param("", "YAML list of segments {duration_s, velocity_m_s: [x, y, z], grasp}; required")
-    rate_hz: float = param(50.0, "commands per second (a whole number of us per command)")
-    loop: bool = param(True, "start the script over at its end; false: stop sending")
+    device: str = param("script", f"where the commands come from: {', '.join(DEVICES)}")
+    rate_hz: float = param(50.0, "commands per second: 50 or 33.3333333 (20 or 30 ms, like the bins)")
+    script_path: str = param("", "script: YAML list of segments {duration_s, velocity_m_s: [x, y, z], grasp}")
+    loop: bool = param(True, "script: start over at its end; false: stop sending")
+    speed_m_s: float = param(0.1, "keyboard, gamepad: end-effector speed with a key held or the stick fully out")
+    fine_scale: float = param(0.3, "keyboard: speed factor while Shift is held")
+    grasp_speed: float = param(1.0, "keyboard, gamepad: grasp velocity (0..1) while close or open is held")
+    deadzone: float = param(0.1, "gamepad: stick deflection (0..1) read as rest")
+    joystick_index: int = param(0, "gamepad: SDL joystick index")
+    gamepad_axes: tuple[int, int, int] = param((1, 0, 4), "gamepad: axes for x, y, z (SDL Xbox layout: "
+                                               "left stick up/down, left/right; right stick up/down)")
+    gamepad_signs: tuple[float, float, float] = param((-1.0, -1.0, -1.0), "gamepad: sign of each axis "
+                                                      "(SDL axes grow right and down)")
+    close_button: int = param(5, "gamepad: button held to close the hand (Xbox layout: right bumper)")
+    open_button: int = param(4, "gamepad: button held to open the hand (Xbox layout: left bumper)")
 
 
 class Teleop(Service):
-    """Sends USER_COMMAND from a script of timed velocity and grasp segments."""
+    """Sends USER_COMMAND from a script, a keyboard or a gamepad."""
 
     name = "teleop"
     Params = TeleopParams
@@ -29,25 +52,87 @@ class Teleop(Service):
     periodic = (Periodic("tick", hz="rate_hz"),)
 
     def start(self, now: int) -> None:
-        if not self.params.script_path:
-            raise ParamError("teleop: script_path is empty; give a YAML script (--set script_path=PATH)")
-        self.script = load_script(self.params.script_path)
-        self.started_us = now
-        self.ctx.metrics.update(commands=0, loops=0)
+        _check(self.params)
+        self.ctx.metrics.update(commands=0)
+        self.device = None
+        self.read: Callable[[int], Command | None] = getattr(self, f"_open_{self.params.device}")(now)
 
     def tick(self, now: int, dt: float) -> None:
-        loops, elapsed_us = divmod(now - self.started_us, self.script.duration_us)
-        if loops and not self.params.loop:
+        command = self.read(now)
+        if command is None:
             return
-        self.ctx.metrics["loops"] = loops
         self.ctx.metrics["commands"] += 1
-        self.ctx.publish("USER_COMMAND", command(now, self.script.segment_at(elapsed_us)))
+        self.ctx.publish("USER_COMMAND", user_command(now, command, self.params.device))
+
+    def stop(self, now: int) -> None:
+        if self.device:
+            self.device.close()
+
+    def _open_script(self, now: int) -> Callable[[int], Command | None]:
+        if not self.params.script_path:
+            raise ParamError("teleop: script_path is empty; give a YAML script (--set script_path=PATH)")
+        script = load_script(self.params.script_path)
+        self.ctx.metrics.update(loops=0)
+
+        def read(tick_us: int) -> Command | None:
+            loops, elapsed_us = divmod(tick_us - now, script.duration_us)
+            if loops and not self.params.loop:
+                return None
+            self.ctx.metrics["loops"] = loops
+            return script.segment_at(elapsed_us).command
+        return read
+
+    def _open_keyboard(self, now: int) -> Callable[[int], Command]:
+        p = self.params
+        self.device = Keyboard("ait teleop: W/S A/D R/F move, E close, Q open, Shift fine")
+        self.ctx.log.info("teleop: keyboard window open; keys count while it has focus")
+        return lambda tick_us: command_from_keys(self.device.read(), p.speed_m_s, p.grasp_speed, p.fine_scale)
+
+    def _open_gamepad(self, now: int) -> Callable[[int], Command | None]:
+        p = self.params
+        layout = GamepadLayout(p.gamepad_axes, p.gamepad_signs, p.close_button, p.open_button)
+        self.device = Gamepad(p.joystick_index, layout.axes_needed, layout.buttons_needed)
+        self.ctx.log.info("teleop: gamepad %r", self.device.name)
+        self.ctx.metrics.update(disconnects=0)
+        self.connected = True
+
+        def read(tick_us: int) -> Command | None:
+            state = self.device.read()
+            self._connected(state is not None)
+            return None if state is None else command_from_gamepad(*state, layout, p.deadzone, p.speed_m_s,
+                                                                   p.grasp_speed)
+        return read
+
+    def _connected(self, connected: bool) -> None:
+        """Reports the gamepad going and coming back, once each."""
+        if connected == self.connected:
+            return
+        self.connected = connected
+        if connected:
+            self.ctx.log.info("teleop: gamepad back, sending again")
+            self.ctx.set_state(msgs.heartbeat_t.STATE_RUNNING)
+        else:
+            self.ctx.metrics["disconnects"] += 1
+            self.ctx.log.warning("teleop: gamepad unplugged; not sending until it is back")
+            self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, "gamepad unplugged")
 
 
-def command(now: int, segment: Segment) -> msgs.user_command_t:
+def user_command(now: int, command: Command, source: str) -> msgs.user_command_t:
     msg = msgs.user_command_t()
     msg.utime = now
-    msg.velocity = segment.velocity_m_s
-    msg.grasp_velocity = segment.grasp
-    msg.source = "script"
+    msg.velocity = command.velocity_m_s
+    msg.grasp_velocity = command.grasp
+    msg.source = source
     return msg
+
+
+def _check(p: TeleopParams) -> None:
+    if p.device not in DEVICES:
+        raise ParamError(f"teleop: device {p.device!r} is not one of {', '.join(DEVICES)}")
+    if not 0 < p.speed_m_s <= MAX_USER_SPEED_M_S:
+        raise ParamError(f"teleop: speed_m_s must be in (0, {MAX_USER_SPEED_M_S}], got {p.speed_m_s}")
+    if not 0 < p.fine_scale <= 1 or not 0 < p.grasp_speed <= 1:
+        raise ParamError(f"teleop: fine_scale and grasp_speed must be in (0, 1], got {p.fine_scale}, "
+                         f"{p.grasp_speed}")
+    if not 0 <= p.deadzone < 1:
+        raise ParamError(f"teleop: deadzone must be in [0, 1), got {p.deadzone}")
