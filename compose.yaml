@@ -10,7 +10,6 @@
 #
 # Services that later issues add, each `command: ["ait", "run", NAME]` with a heartbeat
 # healthcheck like monitor's:
-#   subject     simulated BCI user
 #   perception  segmentation, template matching, ICP, tracking
 #   trials      the experimenter: scenes, instructions, scores
 
@@ -99,6 +98,19 @@ services:
       - ./decoders:/rig/decoders:ro
     healthcheck:
       test: ["CMD", "ait", "health", "decoder", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 10s
+      retries: 3
+
+  subject:
+    <<: *service
+    # the simulated BCI user: TASK and its delayed view of the rig to NEURAL_BINS (subject 1: 192
+    # channels, 33 Hz); for subject 2, --set profile=subject_2 here and expected_channels=384 for
+    # the decoder. session_seed=0 is the day `make_decoder.py` calibrates on by default
+    command: ["ait", "run", "subject"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "subject", "--timeout-s", "3"]
       interval: 10s
       timeout: 5s
       start_period: 10s

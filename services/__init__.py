@@ -13,6 +13,7 @@ REGISTRY: dict[str, str] = {
     "emulator": "ait.services.emulator:Emulator",
     "monitor": "ait.services.monitor:Monitor",
     "servo": "ait.services.servo:Servo",
+    "subject": "ait.services.subject:Subject",
     "teleop": "ait.services.teleop:Teleop",
 }
 
