@@ -8,7 +8,8 @@
    cause_utime, in 500 Hz steps.
 3. In real time (--realtime S): the emulator and the servo as their own processes, targets at 50 Hz
    from this script: WAM_COMMAND rate and inter-arrival jitter as a listener sees them, and the
-   latency from a target's publication to the first WAM_COMMAND that carries it (p50 / p99).
+   latency from a target's publication to the first WAM_COMMAND that carries it (p50 / p99), and
+   the step compute time that the servo's process reports in its heartbeats.
 
 Usage: python scripts/bench_servo.py [--seconds 10] [--realtime 60]
 """
@@ -95,10 +96,19 @@ def measure_realtime(seconds: float) -> dict[str, float]:
         if cause in sent:
             latencies.append(time.monotonic() - sent.pop(cause))
     lc.subscribe("WAM_COMMAND", on_command)
+    steps_ms = []  # the servo's own (p50, p99) of its WAM_STATE handler, per heartbeat
+
+    def on_heartbeat(channel, data):
+        beat = msgs.heartbeat_t.decode(data)
+        if beat.name == "servo" and "on_wam_state_ms_p99" in beat.metric_names:
+            metrics = dict(zip(beat.metric_names, beat.metric_values))
+            steps_ms.append((metrics["on_wam_state_ms_p50"], metrics["on_wam_state_ms_p99"]))
+    lc.subscribe("HEARTBEAT", on_heartbeat)
     try:
         while len(arrivals) < 500:  # both up and talking
             lc.handle_timeout(100)
         arrivals.clear()
+        steps_ms.clear()
         started = next_target = time.monotonic()
         while time.monotonic() - started < seconds:
             if time.monotonic() >= next_target:
@@ -117,7 +127,7 @@ def measure_realtime(seconds: float) -> dict[str, float]:
     return {"rate_hz": (len(arrivals) - 1) / (arrivals[-1] - arrivals[0]),
             "gap_p99_ms": np.percentile(gaps_ms, 99), "gap_max_ms": gaps_ms.max(),
             "latency_p50_ms": np.percentile(latency_ms, 50), "latency_p99_ms": np.percentile(latency_ms, 99),
-            "targets": len(latency_ms)}
+            "targets": len(latency_ms), "step_ms": np.array(steps_ms[1:])}  # the first covers the start
 
 
 def main() -> None:
@@ -136,6 +146,9 @@ def main() -> None:
         print(f"real time, {args.realtime:g} s: WAM_COMMAND {rt['rate_hz']:.1f} Hz, gaps p99 {rt['gap_p99_ms']:.2f} ms "
               f"max {rt['gap_max_ms']:.2f} ms; SERVO_TARGET to WAM_COMMAND p50 {rt['latency_p50_ms']:.2f} ms "
               f"p99 {rt['latency_p99_ms']:.2f} ms over {rt['targets']} targets")
+        p50s, p99s = rt["step_ms"].T
+        print(f"real time, the servo's own step compute time (its heartbeats, 1 s windows): p50 {np.median(p50s):.3f} ms, "
+              f"p99 median {np.median(p99s):.3f} ms, worst window {p99s.max():.3f} ms over {len(p99s)} windows")
 
 
 if __name__ == "__main__":

@@ -143,7 +143,7 @@ def point_jacobian(frames: np.ndarray, point: np.ndarray) -> np.ndarray:
     joint j turns about z of frame j-1. For a controller that has the frames already."""
     axes, arms = frames[:-1, :3, 2].T, point[:, None] - frames[:-1, :3, 3].T
     linear = axes[_NEXT] * arms[_AFTER_NEXT] - axes[_AFTER_NEXT] * arms[_NEXT]  # axes x arms; np.cross is slow
-    return np.vstack([linear, axes])
+    return np.concatenate((linear, axes))
 
 
 def _joint_vectors(q) -> np.ndarray:

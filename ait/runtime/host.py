@@ -16,7 +16,7 @@ import numpy as np
 from ait import msgs
 from ait.contract import channel as contract_channel
 from ait.runtime.service import Input, Service
-from ait.runtime.stats import RejectCounts, TaskStats, ThrottledLog
+from ait.runtime.stats import HandlerStats, RejectCounts, TaskStats, ThrottledLog
 from ait.validation import InvalidMessage, validate
 
 HEARTBEAT_CHANNEL = "HEARTBEAT"
@@ -82,6 +82,7 @@ class ServiceHost:
         self.ctx = ServiceContext(self, rng, self.log)
         self.service = service_cls(params, self.ctx)
         self._handlers = {ch: (t, getattr(self.service, h)) for ch, (t, h) in self._inputs.items()}
+        self.handler_stats = {ch: HandlerStats(h) for ch, (_, h) in self._inputs.items()}
         periodic = [task.at_rate_of(params) for task in service_cls.periodic]
         self.task_stats = [TaskStats(p.method, p.hz) for p in periodic]
         self.timers = [
@@ -127,7 +128,10 @@ class ServiceHost:
             validate(msg)
         except InvalidMessage as exc:
             return self._reject(channel, exc.reason, now)
+        started = time.perf_counter() if self.measures_wall_time else 0.0
         self._guarded(("handler", channel), now, handler, msg, now)
+        if self.measures_wall_time:
+            self.handler_stats[channel].duration_s.append(time.perf_counter() - started)
 
     def heartbeat(self, now: int) -> None:
         interval_s = (now - self._last_heartbeat_us) / 1e6
@@ -145,8 +149,12 @@ class ServiceHost:
         hb.handler_errors = self.handler_errors
         hb.rejects = self.rejects.report()
         hb.num_rejects = len(hb.rejects)
-        hb.metric_names = list(self.ctx.metrics)
-        hb.metric_values = [float(v) for v in self.ctx.metrics.values()]
+        metrics = dict(self.ctx.metrics)
+        if self.measures_wall_time:  # lockstep heartbeats do not depend on the machine
+            for stats in self.handler_stats.values():
+                metrics.update(stats.report())
+        hb.metric_names = list(metrics)
+        hb.metric_values = [float(v) for v in metrics.values()]
         hb.num_metrics = len(hb.metric_names)
         self._send(HEARTBEAT_CHANNEL, hb)
 

@@ -43,6 +43,21 @@ class TaskStats:
         return out
 
 
+@dataclass
+class HandlerStats:
+    """Compute time of one input handler since the last heartbeat: a service whose work is driven
+    by a channel (the servo's 500 Hz step runs on WAM_STATE) has no periodic task to show it."""
+
+    name: str
+    duration_s: list[float] = field(default_factory=list)
+
+    def report(self) -> dict[str, float]:
+        """The interval's p50 and p99 in ms, as heartbeat metrics, then a fresh interval."""
+        p50, p99, _ = _p50_p99_max(self.duration_s)
+        self.duration_s.clear()
+        return {f"{self.name}_ms_p50": 1e3 * p50, f"{self.name}_ms_p99": 1e3 * p99}
+
+
 def _p50_p99_max(samples: list[float]) -> tuple[float, float, float]:
     if not samples:
         return 0.0, 0.0, 0.0

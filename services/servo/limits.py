@@ -39,7 +39,7 @@ def _braked(position: np.ndarray, velocity: np.ndarray, lower: np.ndarray, upper
 
 def scale_to_speed_limits(qd: np.ndarray, limits: np.ndarray) -> np.ndarray:
     """``qd`` scaled as a whole below ``limits``: the direction, and so the hand's path, is kept."""
-    excess = float(np.max(np.abs(qd) / limits))
+    excess = float((np.abs(qd) / limits).max())
     return qd / excess if excess > 1.0 else qd
 
 

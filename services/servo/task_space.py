@@ -4,6 +4,7 @@ least squares, and the nullspace in which secondary objectives may move the arm.
 Twists are (6,) world-frame vectors, linear (m/s) then angular (rad/s); rotations are 3x3 matrices.
 """
 
+import functools
 import math
 
 import numpy as np
@@ -67,7 +68,15 @@ def joint_velocities(jac: np.ndarray, twist: np.ndarray, weights: np.ndarray, da
     one batched solve: numpy's per-call cost is most of the time here.
     """
     weighted = jac.T * weights
-    identity = np.eye(jac.shape[0])
+    identity = _identity(jac.shape[0])
     systems = np.array([jac @ weighted + damping * identity, jac @ jac.T + regularisation * identity])
     task, moving = np.linalg.solve(systems, np.array([twist, jac @ secondary])[:, :, None])[:, :, 0]
     return weighted @ task + secondary - jac.T @ moving
+
+
+@functools.cache
+def _identity(n: int) -> np.ndarray:
+    """np.eye(n), made once: read only."""
+    identity = np.eye(n)
+    identity.flags.writeable = False
+    return identity

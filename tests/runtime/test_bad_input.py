@@ -85,6 +85,8 @@ def test_the_heartbeat_reports_rejects_by_reason_and_handler_errors():
     assert one_second_later.state == msgs.heartbeat_t.STATE_RUNNING
     assert one_second_later.handler_errors == 1
     assert at_close.state == msgs.heartbeat_t.STATE_STOPPING
+    assert not any(name.endswith("_ms_p99") for name in one_second_later.metric_names), \
+        "handler compute times are wall time, left out of lockstep"
 
 
 def test_reject_logging_is_throttled_to_one_line_per_channel_and_reason_per_second(caplog):
