@@ -5,7 +5,10 @@ so that a missing, unreadable or mismatched file stops the service before the fi
 at it. The bins are then checked against the loaded decoder: a bin it cannot decode (another
 channel count) is skipped and counted, and while bins are refused the heartbeat says DEGRADED with
 the reason, logged once per change. Commands are clipped to the contract's bounds, so that
-downstream never drops them.
+downstream never drops them. Lost bins (a jump in ``bin_index``) are counted in the heartbeat's
+``bins_lost`` and the first loss is logged; decoding goes on with the bins that came (the
+smoothing window then reaches a little further back). An index that goes back is a restarted bin
+source, not a loss.
 """
 
 from dataclasses import dataclass
@@ -48,11 +51,13 @@ class Decoder(Service):
             raise ParamError(f"decoder: kind {p.kind!r} is not one of {', '.join(KINDS)}")
         self.decoder = KINDS[p.kind].load(p.decoder_path, p.expected_channels)
         self.refusal = ""  # why the latest bin was refused; "" while bins decode
-        self.ctx.metrics.update(bins_decoded=0, bins_refused=0, decode_ms=0.0)
+        self.last_bin_index = None
+        self.ctx.metrics.update(bins_decoded=0, bins_refused=0, bins_lost=0, decode_ms=0.0)
         self.ctx.log.info("decoder: %s decoder for %d channels from %s", p.kind, p.expected_channels,
                           p.decoder_path)
 
     def on_bins(self, msg: msgs.neural_bins_t, now: int) -> None:
+        self._count_lost(msg.bin_index)
         clock = self.ctx.perf_counter
         started = clock()
         try:
@@ -64,6 +69,16 @@ class Decoder(Service):
         self.ctx.metrics["bins_decoded"] += 1
         self._refusing("")
         self.ctx.publish("USER_COMMAND", command(msg.utime, decoded))
+
+    def _count_lost(self, bin_index: int) -> None:
+        lost = bin_index - self.last_bin_index - 1 if self.last_bin_index is not None else 0
+        self.last_bin_index = bin_index
+        if lost <= 0:
+            return
+        if not self.ctx.metrics["bins_lost"]:
+            self.ctx.log.warning("decoder: %d bins lost before bin %d; further losses are counted in "
+                                 "the heartbeat's bins_lost, not logged", lost, bin_index)
+        self.ctx.metrics["bins_lost"] += lost
 
     def _refusing(self, reason: str) -> None:
         """Reports a change between decoding and refusing bins, once."""

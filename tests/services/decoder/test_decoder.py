@@ -1,7 +1,4 @@
 import logging
-import subprocess
-import sys
-from pathlib import Path
 
 import lcm
 import numpy as np
@@ -10,62 +7,20 @@ import yaml
 
 from ait import msgs
 from ait.bci.decoder import DecoderFileError
-from ait.bci.population import SUBJECT_1, SUBJECT_2, Population, session, threshold_crossings
+from ait.bci.population import SUBJECT_2
 from ait.runtime import Lockstep, ParamError
 from ait.services.decoder import Decoder
 from ait.services.decoder.service import DecoderParams, command
 from ait.validation import validate
+from tests.services.decoder.bins import PROFILE, collect, metrics, publish_bins
 
-REPO = Path(__file__).resolve().parents[3]
-PROFILE = SUBJECT_1
-BIN_US = round(PROFILE.bin_s * 1e6)
 SETTLE_BINS = 20  # 0.6 s: the 450 ms smoothing window has filled
-
-
-@pytest.fixture(scope="module")
-def decoder_path(tmp_path_factory) -> Path:
-    """A decoder for PROFILE, written by the script an operator uses."""
-    path = tmp_path_factory.mktemp("decoders") / "subject_1.npz"
-    subprocess.run([sys.executable, str(REPO / "scripts" / "make_decoder.py"), str(path), "--seed", "3"],
-                   check=True, capture_output=True)
-    return path
-
-
-def neural_bins(index: int, end_utime: int, counts: np.ndarray) -> msgs.neural_bins_t:
-    msg = msgs.neural_bins_t()
-    msg.utime, msg.bin_index = end_utime, index
-    msg.bin_width_us, msg.bin_start_utime = BIN_US, end_utime - BIN_US
-    msg.num_channels = counts.size
-    msg.counts = counts.astype("<i2").tobytes()
-    msg.counts_size = len(msg.counts)
-    return msg
-
-
-def publish_bins(sim: Lockstep, profile, velocity_m_s, n_bins: int, seed: int = 0) -> None:
-    """Bins of a new session of ``profile``'s implant, intending ``velocity_m_s``, at the bin rate."""
-    rng = np.random.default_rng(seed)
-    population = session(Population.from_profile(profile, np.random.default_rng(profile.seed)), rng)
-    sim.start()
-    for index in range(n_bins):
-        sim.run_until(sim.now + BIN_US)
-        sim.publish("NEURAL_BINS", neural_bins(index, sim.now, threshold_crossings(
-            population, np.asarray(velocity_m_s), profile.bin_s, rng)))
-
-
-def collect(sim: Lockstep, channel: str, msg_type) -> list:
-    received = []
-    sim.tap(channel, lambda channel, data, now: received.append(msg_type.decode(data)))
-    return received
 
 
 def test_the_calibration_script_writes_a_decoder_and_its_report(decoder_path):
     report = yaml.safe_load(decoder_path.with_suffix(".report.yaml").read_text())
     assert (report["profile"], report["kind"], report["channels"]) == ("subject_1", "ole", 192)
     assert report["step2"]["correlation"].keys() == {"vx", "vy", "vz", "grasp"}
-
-
-def metrics(beat: msgs.heartbeat_t) -> dict[str, float]:
-    return dict(zip(beat.metric_names, beat.metric_values))
 
 
 def test_one_command_per_bin_toward_the_intended_direction(decoder_path):
