@@ -18,7 +18,7 @@ from ait.services.perception.plane import Plane
 class SegmentParams:
     radius_m: float = 0.015
     min_neighbours: int = 6  # DBSCAN's core points: a surface, not scattered noise
-    min_points: int = 40  # a 2.5 cm cube's top at 1.5 m, 320x240, gives about 25: keep its sides too
+    min_points: int = 12  # a 2.5 cm cube at 320x240 gives 17 (far edge, x 0.75) to 40 (near) thinned points
     outlier_fraction: float = 0.02  # trimmed from each end of the extent: flying and noisy points
 
 
