@@ -4,6 +4,11 @@ as the rest of the rig's.
 
 What stands on the table is thinned to one point per voxel of about the point spacing at 320x240
 before the robot filter and DBSCAN, whose costs would otherwise grow fourfold at 640x480.
+
+Each candidate is then matched against the templates ("recognise") and the match refined by ICP
+("refine"); a candidate that no template or no model fits is kept apart as unknown, not forced to a
+type. Without ``templates`` the library's own are used, from the disk cache (built there on first
+use); a service passes ``load_templates()`` from its start-up, to keep that I/O out of its loop.
 """
 
 from collections.abc import Callable, Mapping
@@ -13,11 +18,15 @@ import numpy as np
 import open3d as o3d
 
 from ait.services.perception.cloud import DepthFrame, points_from_depth
+from ait.services.perception.detection import Detection
 from ait.services.perception.plane import Plane, PlaneParams, find_table, standing_on
+from ait.services.perception.recognition import RecognitionParams, recognise, table2world_from_plane
+from ait.services.perception.refine import RefineParams, refine
 from ait.services.perception.segment import Candidate, SegmentParams, candidates
 from ait.services.perception.self_filter import RobotFilter
+from ait.services.perception.templates import Templates, load_templates
 
-STAGES = ("cloud", "plane", "self_filter", "segment")
+STAGES = ("cloud", "plane", "self_filter", "segment", "recognise", "refine")
 
 
 @dataclass(frozen=True)
@@ -25,19 +34,24 @@ class PipelineParams:
     plane: PlaneParams = field(default_factory=PlaneParams)
     segment: SegmentParams = field(default_factory=SegmentParams)
     voxel_m: float = 0.005
+    recognition: RecognitionParams = field(default_factory=RecognitionParams)
+    refine: RefineParams = field(default_factory=RefineParams)
 
 
 @dataclass(frozen=True, eq=False)
 class FrameResult:
     table: Plane
-    candidates: list[Candidate]
+    candidates: list[Candidate]  # everything standing on the table, largest first
+    detections: list[Detection]  # the candidates recognised, in the candidates' order
+    unknown: list[Candidate]  # the candidates that no known type fits
     stage_s: dict[str, float]  # seconds per stage, in the order of STAGES
 
 
 def perceive(frame: DepthFrame, joint_rad: Mapping[str, float], robot: RobotFilter, clock: Callable[[], float],
-             params: PipelineParams = PipelineParams()) -> FrameResult:
-    """The table and the object candidates in one frame, with the robot at ``joint_rad``; raises
-    ``BadFrame`` (from the stages) for a frame that cannot be used."""
+             params: PipelineParams = PipelineParams(), templates: Templates | None = None) -> FrameResult:
+    """The table, the object candidates and the objects recognised among them in one frame, with
+    the robot at ``joint_rad``; raises ``BadFrame`` (from the stages) for a frame that cannot be used."""
+    templates = templates or load_templates()
     times = [clock()]
     points_m, _ = points_from_depth(frame.depth_m, frame.intrinsics, frame.camera2world)
     times.append(clock())
@@ -48,7 +62,14 @@ def perceive(frame: DepthFrame, joint_rad: Mapping[str, float], robot: RobotFilt
     times.append(clock())
     found = candidates(objects_m, table, params.segment)
     times.append(clock())
-    return FrameResult(table, found, {stage: end - start for stage, start, end in zip(STAGES, times, times[1:])})
+    table2world = table2world_from_plane(table)
+    matches = [recognise(candidate, table2world, templates, params.recognition) for candidate in found]
+    times.append(clock())
+    detections = [match and refine(candidate, match, templates, table2world, params.refine)
+                  for candidate, match in zip(found, matches)]
+    times.append(clock())
+    return FrameResult(table, found, [d for d in detections if d], [c for c, d in zip(found, detections) if not d],
+                       {stage: end - start for stage, start, end in zip(STAGES, times, times[1:])})
 
 
 def _thinned(points_m: np.ndarray, voxel_m: float) -> np.ndarray:

@@ -1,0 +1,88 @@
+"""Each candidate matched against the depth templates: the best-fitting type and a coarse pose.
+
+The candidate's points go into the templates' virtual camera above the table (the table frame),
+centred on the candidate's box, and every template of a plausible type is tried at a few shifts of a
+cell about that centre. The height of a candidate's top already tells most types apart (the ARAT
+cubes differ by 2.5 cm), so only the templates whose top is within ``height_window_m`` of it are
+tried; that also makes an object taller or shorter than every known type unknown at once.
+
+A template's score is the product of two fractions: the candidate's points that lie on its
+surfaces, and its footprint's cells that some point covers. The first rejects a template smaller
+than the object or of another shape; the second one larger than the object (a 7.5 cm cube's
+template holds every point of the 7.5 cm ball, but covers its corners with nothing).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from ait.services.perception.plane import Plane
+from ait.services.perception.segment import Candidate
+from ait.services.perception.templates import Templates
+
+
+@dataclass(frozen=True)
+class RecognitionParams:
+    height_window_m: float = 0.015  # a candidate's top against a template's: noise and the hand's shadow
+    tolerance_m: float = 0.01  # a point on a surface: depth noise and quantisation (6 mm at 1.5 m)
+    search_cells: int = 2  # shifts tried about the candidate's centre, each way, in cells
+    min_score: float = 0.5  # below: no known type fits, the candidate is unknown
+
+
+@dataclass(frozen=True, eq=False)
+class Match:
+    """A candidate's best template: its type, and its pose on the table (table frame)."""
+
+    type_index: int  # into Templates.types
+    yaw_rad: float
+    xy_m: np.ndarray  # (2,) object frame origin, table frame
+    score: float  # 0..1
+
+
+def table2world_from_plane(table: Plane) -> np.ndarray:
+    """The table frame (4, 4): z along the table's normal, x the world's x laid on the table, origin
+    where the normal through the world origin meets it; its z is a point's height above the table."""
+    x = np.array([1.0, 0.0, 0.0]) - table.normal[0] * table.normal
+    x /= np.linalg.norm(x)
+    pose = np.eye(4)
+    pose[:3, :3] = np.column_stack([x, np.cross(table.normal, x), table.normal])
+    pose[:3, 3] = -table.offset_m * table.normal
+    return pose
+
+
+def recognise(candidate: Candidate, table2world: np.ndarray, templates: Templates,
+              params: RecognitionParams = RecognitionParams()) -> Match | None:
+    """The best template for the candidate, or None when none scores ``min_score``."""
+    near = np.flatnonzero(np.abs(templates.top_m - candidate.height_m) <= params.height_window_m)
+    if near.size == 0:
+        return None
+    local = (candidate.points_m - table2world[:3, 3]) @ table2world[:3, :3]
+    centre = ((candidate.centre_m - table2world[:3, 3]) @ table2world[:3, :3])[:2]
+    size, s, tol = templates.grid_cells, params.search_cells, params.tolerance_m
+    cells = np.round((local[:, :2] - centre) / templates.cell_m).astype(int) + size // 2
+    seen = np.zeros((size + 2 * s, size + 2 * s), bool)
+    on_grid = np.all((cells >= -s) & (cells < size + s), axis=1)
+    seen[tuple((cells[on_grid] + s).T)] = True
+    seen = ndimage.binary_dilation(seen, np.ones((3, 3), bool))  # the gaps between the camera's points
+    upper_lo, upper_hi = templates.upper_lo_m[near] - tol, templates.upper_hi_m[near] + tol
+    lower_lo, lower_hi = templates.lower_lo_m[near] - tol, templates.lower_hi_m[near] + tol
+    footprint = templates.footprint[near]
+    best = (-1.0, 0, 0, 0)
+    for a in range(-s, s + 1):
+        for b in range(-s, s + 1):
+            i, j = cells[:, 0] - a, cells[:, 1] - b
+            valid = (i >= 0) & (i < size) & (j >= 0) & (j < size)
+            i, j, h = i[valid], j[valid], local[valid, 2]
+            on_surface = ((upper_lo[:, i, j] <= h) & (h <= upper_hi[:, i, j])
+                          | (lower_lo[:, i, j] <= h) & (h <= lower_hi[:, i, j]))
+            covered = (footprint & seen[s + a:s + a + size, s + b:s + b + size]).sum(axis=(1, 2))
+            scores = on_surface.sum(axis=1) / len(local) * covered / footprint.sum(axis=(1, 2))
+            k = int(np.argmax(scores))
+            if scores[k] > best[0]:
+                best = (float(scores[k]), near[k], a, b)
+    score, k, a, b = best
+    if score < params.min_score:
+        return None
+    return Match(int(templates.type_index[k]), float(templates.yaw_rad[k]),
+                 centre + np.array([a, b]) * templates.cell_m, score)

@@ -1,0 +1,63 @@
+"""A recognised candidate's pose refined by ICP against its type's model, and the fit scored.
+
+Point-to-plane ICP (open3d) of the candidate's points onto surface samples of the model, from the
+template's coarse pose. The points only cover the sides that face the camera, so they are the
+source: each finds its nearest model point, while hidden model surfaces stay unmatched. ICP moves in
+all six degrees of freedom; the result is then put back in the resting pose (upright on the table,
+``rest_height`` above it), keeping its place on the table and its yaw, since the objects stand.
+The fit score is the fraction of the candidate's points within ``inlier_m`` of the model so posed.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import open3d as o3d
+from scipy.spatial.transform import Rotation
+
+from ait.services.perception.detection import Detection
+from ait.services.perception.recognition import Match
+from ait.services.perception.segment import Candidate
+from ait.services.perception.templates import Templates
+
+REGISTRATION = o3d.pipelines.registration
+
+
+@dataclass(frozen=True)
+class RefineParams:
+    max_correspondence_m: float = 0.015  # the coarse pose is within a cell and half a yaw step
+    iterations: int = 20
+    inlier_m: float = 0.008  # a point on the model: depth noise and quantisation at 1.5 m
+    min_fit: float = 0.6  # below: the model does not explain the candidate, which is unknown
+
+
+def refine(candidate: Candidate, match: Match, templates: Templates, table2world: np.ndarray,
+           params: RefineParams = RefineParams()) -> Detection | None:
+    """The candidate's detection at the refined pose, or None when the fit is below ``min_fit``."""
+    t = match.type_index
+    period, rest_m = templates.yaw_period_rad[t], templates.rest_height_m[t]
+    points, normals = templates.model(t)
+    model = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
+    model.normals = o3d.utility.Vector3dVector(normals)
+    seen = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(candidate.points_m))
+    coarse = resting_pose(table2world, match.xy_m, match.yaw_rad, rest_m)
+    world2model = REGISTRATION.registration_icp(
+        seen, model, params.max_correspondence_m, np.linalg.inv(coarse),
+        REGISTRATION.TransformationEstimationPointToPlane(),
+        REGISTRATION.ICPConvergenceCriteria(max_iteration=params.iterations)).transformation
+    on_table = np.linalg.inv(table2world) @ np.linalg.inv(world2model)
+    yaw = math.atan2(on_table[1, 0], on_table[0, 0]) % period if period else 0.0
+    pose = resting_pose(table2world, on_table[:2, 3], yaw, rest_m)
+    fit = REGISTRATION.evaluate_registration(seen, model, params.inlier_m, np.linalg.inv(pose)).fitness
+    if fit < params.min_fit:
+        return None
+    return Detection(templates.types[t], pose[:3, 3], Rotation.from_matrix(pose[:3, :3]).as_quat(), fit)
+
+
+def resting_pose(table2world: np.ndarray, xy_m: np.ndarray, yaw_rad: float, rest_height_m: float) -> np.ndarray:
+    """object2world (4, 4) of an object standing upright on the table at ``xy_m`` (table frame),
+    turned by ``yaw_rad`` about the table's normal."""
+    on_table = np.eye(4)
+    on_table[:3, :3] = Rotation.from_euler("z", yaw_rad).as_matrix()
+    on_table[:3, 3] = (*xy_m, rest_height_m)
+    return table2world @ on_table
