@@ -1,0 +1,80 @@
+"""Human-robot arbitration (the paper's "Human-Robot Arbitration"): D = (1 - alpha) A + alpha U.
+
+alpha = 1 / (1 + exp(-a (1 - I) + o)) with I = 1 - t the confidence. The offset o is chosen so
+that alpha reaches alpha_min exactly at full confidence (o = ln((1 - alpha_min) / alpha_min)), and
+the slope a so that the user has (nearly) full control at the launch point; alpha is then kept in
+[alpha_min, 1]. Positions blend linearly, orientations by slerp.
+
+Break-away: when the user's command points away from the assistance (cosine below a threshold)
+for long enough, the user gets full control; they give it back only after agreeing again for a
+while (hysteresis, so control does not chatter between the two).
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def alpha_offset(alpha_min: float) -> float:
+    return math.log((1.0 - alpha_min) / alpha_min)
+
+
+def arbitration_alpha(confidence: float, slope: float, alpha_min: float) -> float:
+    """The user's share of control at intent confidence I (0 .. 1)."""
+    alpha = 1.0 / (1.0 + math.exp(-slope * (1.0 - confidence) + alpha_offset(alpha_min)))
+    return min(max(alpha, alpha_min), 1.0)
+
+
+def slerp(q0: np.ndarray, q1: np.ndarray, fraction: float) -> np.ndarray:
+    """The unit quaternion ``fraction`` of the way from q0 to q1 along the shorter arc."""
+    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    cos = float(np.dot(q0, q1))
+    if cos < 0.0:  # q and -q are one rotation: take the shorter way
+        q1, cos = -q1, -cos
+    if cos > 1.0 - 1e-9:
+        q = q0 + fraction * (q1 - q0)
+    else:
+        angle = math.acos(cos)
+        q = (math.sin((1.0 - fraction) * angle) * q0 + math.sin(fraction * angle) * q1) / math.sin(angle)
+    return q / np.linalg.norm(q)
+
+
+def blend(automated_m: np.ndarray, automated_xyzw: np.ndarray, user_m: np.ndarray, user_xyzw: np.ndarray,
+          alpha: float) -> tuple[np.ndarray, np.ndarray]:
+    """D = (1 - alpha) A + alpha U: (position (3,), orientation xyzw (4,))."""
+    position = (1.0 - alpha) * np.asarray(automated_m) + alpha * np.asarray(user_m)
+    return position, slerp(automated_xyzw, user_xyzw, alpha)
+
+
+@dataclass(frozen=True)
+class BreakAwayParams:
+    disagree_cos: float = -0.2  # the user's velocity this far from the assistance's direction disagrees
+    agree_cos: float = 0.5  # and this close agrees again
+    min_speed_m_s: float = 0.02  # slower commands neither disagree nor agree
+    hold_s: float = 0.5  # disagreement this long breaks away
+    rejoin_s: float = 1.0  # agreement this long gives control back
+
+
+class BreakAway:
+    """Whether the user has broken away from the assistance, with hysteresis in angle and time."""
+
+    def __init__(self, params: BreakAwayParams = BreakAwayParams()):
+        self.params = params
+        self.broken = False
+        self._for_s = 0.0  # how long the command has pointed toward the other state
+
+    def update(self, user_velocity: np.ndarray, assist_direction: np.ndarray, dt: float) -> bool:
+        p = self.params
+        speed, reach = np.linalg.norm(user_velocity), np.linalg.norm(assist_direction)
+        if speed < p.min_speed_m_s or reach == 0.0:
+            return self.broken
+        cos = float(np.dot(user_velocity, assist_direction) / (speed * reach))
+        leaving = cos > p.agree_cos if self.broken else cos < p.disagree_cos
+        self._for_s = self._for_s + dt if leaving else 0.0
+        if self._for_s >= (p.rejoin_s if self.broken else p.hold_s) - 1e-9:  # sums of dt round down
+            self.broken, self._for_s = not self.broken, 0.0
+        return self.broken
+
+    def reset(self) -> None:
+        self.broken, self._for_s = False, 0.0

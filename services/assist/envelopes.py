@@ -1,0 +1,96 @@
+"""Capture envelopes (the paper's "Capture Envelopes: Grasp Inference"): which grasp of an object
+the user is heading for, and how far along its approach the hand is.
+
+Each grasp g has a pose G = (R_G, x_G), an approach direction d_g and a launch point
+x_L = x_G - l d_g. The envelope is a truncated cone on the segment from x_G to x_L, ``radius_m``
+wide at the grasp and widening by the half angle toward the launch point. The progress
+t = (x_E - x_G)^T (x_L - x_G) / ||x_L - x_G||^2 is 1 at the launch point and 0 at the grasp. (The
+paper prints (x_G - x_E)^T (x_L - x_G) / ||x_L - x_E||^2, which is infinite at the launch point and
+negative inside the cone: a typo for the projection its text describes.) A hand behind the grasp
+(t < 0) or beyond the launch point is outside, so it is never guided backward into the object.
+
+c_g = k_t c_tran / (k_r c_rot) + c_kin, with c_tran = t inside the cone and infinity outside,
+c_rot = |q_G . q_E| (1 for the same orientation, 0 half a turn away) and c_kin = 0 for a pose the
+arm can reach, infinity otherwise.
+"""
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ait.model_library.objects import Grasp
+
+
+@dataclass(frozen=True, eq=False)
+class Envelope:
+    """One grasp of one object, in the world frame."""
+
+    name: str
+    grasp_m: np.ndarray  # (3,) x_G
+    launch_m: np.ndarray  # (3,) x_L
+    orientation_xyzw: np.ndarray  # (4,) R_G, grasp frame to world
+    half_angle_rad: float
+    radius_m: float
+
+
+@dataclass(frozen=True)
+class CostGains:
+    k_t: float = 1.0
+    k_r: float = 1.0
+
+
+def world_envelopes(grasps: Sequence[Grasp], position_m, orientation_xyzw) -> list[Envelope]:
+    """The envelopes of an object's grasps (object frame) with the object at this pose."""
+    object2world = Rotation.from_quat(orientation_xyzw)
+    position_m = np.asarray(position_m, dtype=float)
+    return [Envelope(grasp.name, position_m + object2world.apply(grasp.position_m),
+                     position_m + object2world.apply(grasp.launch_point_m),
+                     (object2world * Rotation.from_quat(grasp.orientation)).as_quat(),
+                     grasp.cone.half_angle_rad, grasp.cone.radius_m)
+            for grasp in grasps]
+
+
+def progress(envelope: Envelope, hand_m: np.ndarray) -> float:
+    """t: the hand's position projected on the approach, 1 at the launch point, 0 at the grasp."""
+    axis = envelope.launch_m - envelope.grasp_m
+    return float(np.dot(hand_m - envelope.grasp_m, axis) / np.dot(axis, axis))
+
+
+def in_envelope(envelope: Envelope, hand_m: np.ndarray) -> bool:
+    t = progress(envelope, hand_m)
+    if not 0.0 <= t <= 1.0:
+        return False
+    axis = envelope.launch_m - envelope.grasp_m
+    length = math.sqrt(float(np.dot(axis, axis)))
+    off_axis = np.linalg.norm(hand_m - (envelope.grasp_m + t * axis))
+    return bool(off_axis <= envelope.radius_m + t * length * math.tan(envelope.half_angle_rad))
+
+
+def translation_cost(envelope: Envelope, hand_m: np.ndarray) -> float:
+    return progress(envelope, hand_m) if in_envelope(envelope, hand_m) else math.inf
+
+
+def rotation_cost(grasp_xyzw: np.ndarray, hand_xyzw: np.ndarray) -> float:
+    """|q_G . q_E|: cos of half the angle between the two orientations (q and -q are one rotation)."""
+    return abs(float(np.dot(grasp_xyzw, hand_xyzw)))
+
+
+def grasp_cost(envelope: Envelope, hand_m: np.ndarray, hand_xyzw: np.ndarray, feasible: bool,
+               gains: CostGains = CostGains()) -> float:
+    if not feasible:
+        return math.inf
+    c_tran = translation_cost(envelope, hand_m)
+    if math.isinf(c_tran):
+        return math.inf
+    c_rot = rotation_cost(envelope.orientation_xyzw, hand_xyzw)
+    return gains.k_t * c_tran / (gains.k_r * c_rot) if c_rot > 0.0 else math.inf
+
+
+def ranked(envelopes: Sequence[Envelope], hand_m: np.ndarray, hand_xyzw: np.ndarray, feasible: Sequence[bool],
+           threshold: float, gains: CostGains = CostGains()) -> list[tuple[float, Envelope]]:
+    """(cost, envelope) of the grasps within the cost threshold, cheapest first: the first is A's."""
+    costs = [(grasp_cost(e, hand_m, hand_xyzw, ok, gains), i) for i, (e, ok) in enumerate(zip(envelopes, feasible))]
+    return [(cost, envelopes[i]) for cost, i in sorted(costs) if cost <= threshold]
