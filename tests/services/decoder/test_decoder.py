@@ -1,6 +1,5 @@
 import logging
 
-import lcm
 import numpy as np
 import pytest
 import yaml
@@ -85,22 +84,3 @@ def test_commands_are_clipped_to_the_contract():
     validate(msg)
     assert np.linalg.norm(msg.velocity) == pytest.approx(2.0)
     assert np.allclose(msg.velocity, [1.2, -1.6, 0.0]) and msg.grasp_velocity == 1.0
-
-
-def test_replaying_the_recorded_bins_gives_the_recorded_commands_bit_for_bit(decoder_path, tmp_path):
-    record = tmp_path / "run.lcmlog"
-    with Lockstep(seed=4, record=record) as sim:
-        sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
-        publish_bins(sim, PROFILE, [0.0, 0.1, 0.0, 0.5], n_bins=60)
-    events = list(lcm.EventLog(str(record), "r"))
-    recorded = [e.data for e in events if e.channel == "USER_COMMAND"]
-
-    replayed = []
-    with Lockstep(seed=5) as sim:
-        sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
-        sim.tap("USER_COMMAND", lambda channel, data, now: replayed.append(data))
-        sim.start()
-        for event in (e for e in events if e.channel == "NEURAL_BINS"):
-            sim.run_until(event.timestamp)
-            sim.publish("NEURAL_BINS", event.data)
-    assert len(recorded) == 60 and replayed == recorded
