@@ -7,9 +7,12 @@ cubes differ by 2.5 cm), so only the templates whose top is within ``height_wind
 tried; that also makes an object taller or shorter than every known type unknown at once.
 
 A template's score is the product of two fractions: the candidate's points that lie on its
-surfaces, and its footprint's cells that some point covers. The first rejects a template smaller
-than the object or of another shape; the second one larger than the object (a 7.5 cm cube's
-template holds every point of the 7.5 cm ball, but covers its corners with nothing).
+surfaces, and the cells of its footprint's interior that some point covers. The first rejects a
+template smaller than the object or of another shape (the ball's dome misses a cube's corners, a
+cube's flat top misses most of the dome); the second one larger than the object at the same height.
+The interior leaves out the footprint's edge, where the camera often returns nothing (the depth
+jumps to the table), and the cells whose top is below the plane stage's margin (a bowl's floor),
+which never reach a candidate.
 """
 
 from dataclasses import dataclass
@@ -28,6 +31,7 @@ class RecognitionParams:
     tolerance_m: float = 0.01  # a point on a surface: depth noise and quantisation (6 mm at 1.5 m)
     search_cells: int = 2  # shifts tried about the candidate's centre, each way, in cells
     min_score: float = 0.5  # below: no known type fits, the candidate is unknown
+    visible_above_m: float = 0.012  # the plane stage's margin: no lower point reaches a candidate
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,7 +71,7 @@ def recognise(candidate: Candidate, table2world: np.ndarray, templates: Template
     seen = ndimage.binary_dilation(seen, np.ones((3, 3), bool))  # the gaps between the camera's points
     upper_lo, upper_hi = templates.upper_lo_m[near] - tol, templates.upper_hi_m[near] + tol
     lower_lo, lower_hi = templates.lower_lo_m[near] - tol, templates.lower_hi_m[near] + tol
-    footprint = templates.footprint[near]
+    interior = templates.upper_lo_m[near] > params.visible_above_m
     best = (-1.0, 0, 0, 0)
     for a in range(-s, s + 1):
         for b in range(-s, s + 1):
@@ -76,8 +80,8 @@ def recognise(candidate: Candidate, table2world: np.ndarray, templates: Template
             i, j, h = i[valid], j[valid], local[valid, 2]
             on_surface = ((upper_lo[:, i, j] <= h) & (h <= upper_hi[:, i, j])
                           | (lower_lo[:, i, j] <= h) & (h <= lower_hi[:, i, j]))
-            covered = (footprint & seen[s + a:s + a + size, s + b:s + b + size]).sum(axis=(1, 2))
-            scores = on_surface.sum(axis=1) / len(local) * covered / footprint.sum(axis=(1, 2))
+            covered = (interior & seen[s + a:s + a + size, s + b:s + b + size]).sum(axis=(1, 2))
+            scores = on_surface.sum(axis=1) / len(local) * covered / interior.sum(axis=(1, 2))
             k = int(np.argmax(scores))
             if scores[k] > best[0]:
                 best = (float(scores[k]), near[k], a, b)

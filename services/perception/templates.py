@@ -32,7 +32,7 @@ from ait.model_library import Box, Cylinder, ObjectModel, Sphere, all_shapes, lo
 from ait.model_library.files import library_folder
 
 CACHE_ENV_VAR = "AIT_TEMPLATE_CACHE"
-FORMAT = 1  # of the cache file: bump when its contents change meaning
+FORMAT = 2  # of the cache file: bump when its contents change meaning
 GOLDEN_ANGLE_RAD = math.pi * (3 - math.sqrt(5))
 
 
@@ -61,14 +61,13 @@ class Templates:
     upper_hi_m: np.ndarray
     lower_lo_m: np.ndarray  # (K, G, G) likewise the lower surface's; +inf / -inf where there is none
     lower_hi_m: np.ndarray
-    footprint: np.ndarray  # (K, G, G) bool: cells the object covers, seen from above
     model_points_m: np.ndarray  # (M, 3) surface samples of every type, object frame, for ICP
     model_normals: np.ndarray  # (M, 3) outward unit normals
     model_offsets: np.ndarray  # (T + 1,) type t's samples are rows model_offsets[t] .. model_offsets[t + 1]
 
     @property
     def grid_cells(self) -> int:
-        return self.footprint.shape[1]
+        return self.upper_lo_m.shape[1]
 
     def model(self, type_index: int) -> tuple[np.ndarray, np.ndarray]:
         """Surface points and normals of one type, object frame."""
@@ -146,7 +145,7 @@ def build_templates(library: str | Path | None = None, params: TemplateParams = 
         rest_height_m=np.array([rest_height(model) for model in models]),
         type_index=np.array(columns[0]), yaw_rad=np.array(columns[1]), top_m=np.array(columns[2]),
         **{name: np.array(maps) for name, maps in zip(
-            ("upper_lo_m", "upper_hi_m", "lower_lo_m", "lower_hi_m", "footprint"), columns[3:])},
+            ("upper_lo_m", "upper_hi_m", "lower_lo_m", "lower_hi_m"), columns[3:])},
         model_points_m=np.vstack([points for points, _ in fit]),
         model_normals=np.vstack([normals for _, normals in fit]),
         model_offsets=np.cumsum([0, *(len(points) for points, _ in fit)]))
@@ -161,8 +160,8 @@ def yaw_steps(period_rad: float, step_rad: float) -> np.ndarray:
 
 
 def _height_maps(points_m: np.ndarray, cell_m: float, half: int, neighbourhood: int) -> tuple[np.ndarray, ...]:
-    """The upper and lower surface's height ranges and the footprint, on a (2 half + 1)^2 grid
-    centred on the object frame's origin (rows along x, columns along y)."""
+    """The upper and lower surface's height ranges on a (2 half + 1)^2 grid centred on the object
+    frame's origin (rows along x, columns along y)."""
     size = 2 * half + 1
     cells = np.round(points_m[:, :2] / cell_m).astype(int) + half
     flat = np.ravel_multi_index(cells.T, (size, size))
@@ -175,8 +174,7 @@ def _height_maps(points_m: np.ndarray, cell_m: float, half: int, neighbourhood: 
     window = 2 * neighbourhood + 1
     return (ndimage.minimum_filter(upper, window), ndimage.maximum_filter(upper, window),
             ndimage.minimum_filter(lower, window, mode="constant", cval=np.inf),
-            ndimage.maximum_filter(np.where(footprint, lower, -np.inf), window, mode="constant", cval=-np.inf),
-            footprint)
+            ndimage.maximum_filter(np.where(footprint, lower, -np.inf), window, mode="constant", cval=-np.inf))
 
 
 def surface_points(model: ObjectModel, spacing_m: float) -> tuple[np.ndarray, np.ndarray]:
