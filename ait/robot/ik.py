@@ -1,0 +1,52 @@
+"""Inverse kinematics of the grasp frame by damped least squares, many goal poses at once.
+
+The assistance asks whether each grasp of each object is a pose the arm can take (the paper's
+c_kin); the goals are independent, so they iterate side by side in one batch, at about the cost of
+one. Joint limits are kept by clipping every step: a goal reached only past a limit is not reached.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ait.robot.description import RobotDescription
+from ait.robot.kinematics import flange_pose, grasp_pose, link_frames
+
+
+@dataclass(frozen=True)
+class IkParams:
+    iterations: int = 60
+    damping: float = 1e-3  # lambda of the least squares, m^2
+    position_tolerance_m: float = 2e-3
+    rotation_tolerance_rad: float = 0.02
+    max_step_rad: float = 0.3  # per iteration and joint: the linearisation holds
+
+
+def solve_grasp_poses(desc: RobotDescription, goals: np.ndarray, seed_rad: np.ndarray, lower_rad: np.ndarray,
+                      upper_rad: np.ndarray, params: IkParams = IkParams()) -> tuple[np.ndarray, np.ndarray]:
+    """For (n, 4, 4) grasp2world goals: (n,) reached within the tolerances, and the (n, 7) joint angles,
+    starting every goal from ``seed_rad`` (the arm's current angles: the nearest solution)."""
+    goals = np.asarray(goals, dtype=float).reshape(-1, 4, 4)
+    n = len(goals)
+    grasp2flange = np.linalg.inv(flange_pose(desc, seed_rad)) @ grasp_pose(desc, seed_rad)
+    q = np.tile(np.clip(seed_rad, lower_rad, upper_rad), (n, 1))
+    reached = np.zeros(n, dtype=bool)
+    identity = params.damping * np.eye(6)
+    for _ in range(params.iterations + 1):
+        frames = link_frames(desc, q).reshape(n, -1, 4, 4)
+        pose = frames[:, -1] @ grasp2flange
+        position_error = goals[:, :3, 3] - pose[:, :3, 3]
+        rotation_error = Rotation.from_matrix(goals[:, :3, :3] @ pose[:, :3, :3].transpose(0, 2, 1)).as_rotvec()
+        reached = ((np.linalg.norm(position_error, axis=1) <= params.position_tolerance_m)
+                   & (np.linalg.norm(rotation_error, axis=1) <= params.rotation_tolerance_rad))
+        if reached.all():
+            break
+        axes = frames[:, :-1, :3, 2]  # (n, 7, 3): joint j turns about z of frame j-1
+        arms = pose[:, None, :3, 3] - frames[:, :-1, :3, 3]
+        jac = np.concatenate([np.cross(axes, arms), axes], axis=2).transpose(0, 2, 1)  # (n, 6, 7)
+        error = np.concatenate([position_error, rotation_error], axis=1)[:, :, None]
+        step = (jac.transpose(0, 2, 1) @ np.linalg.solve(jac @ jac.transpose(0, 2, 1) + identity, error))[:, :, 0]
+        step[reached] = 0.0
+        q = np.clip(q + step.clip(-params.max_step_rad, params.max_step_rad), lower_rad, upper_rad)
+    return reached, q
