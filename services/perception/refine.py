@@ -28,7 +28,8 @@ class RefineParams:
     max_correspondence_m: float = 0.015  # the coarse pose is within a cell and half a yaw step
     iterations: int = 20
     inlier_m: float = 0.008  # a point on the model: depth noise and quantisation at 1.5 m
-    min_fit: float = 0.6  # below: the model does not explain the candidate, which is unknown
+    min_fit: float = 0.8  # below: the model does not explain the candidate, which is unknown (known
+    # types fit 0.95 and better in the rig's frames)
 
 
 def refine(candidate: Candidate, match: Match, templates: Templates, table2world: np.ndarray,

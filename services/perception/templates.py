@@ -28,7 +28,7 @@ import numpy as np
 from scipy import ndimage
 from scipy.spatial.transform import Rotation
 
-from ait.model_library import Box, Cylinder, ObjectModel, Sphere, all_shapes, load_object, object_types, rest_height
+from ait.model_library import Box, Cylinder, ObjectModel, Shape, Sphere, all_shapes, load_object, object_types, rest_height
 from ait.model_library.files import library_folder
 
 CACHE_ENV_VAR = "AIT_TEMPLATE_CACHE"
@@ -182,14 +182,15 @@ def surface_points(model: ObjectModel, spacing_m: float) -> tuple[np.ndarray, np
     and their outward normals, object frame."""
     points, normals = [], []
     for shape in all_shapes(model):
-        local, outward = _primitive_surface(shape, spacing_m)
+        local, outward = primitive_surface(shape, spacing_m)
         turn = Rotation.from_quat(shape.orientation)
         points.append(turn.apply(local) + shape.position_m)
         normals.append(turn.apply(outward))
     return np.vstack(points), np.vstack(normals)
 
 
-def _primitive_surface(shape, spacing_m: float) -> tuple[np.ndarray, np.ndarray]:
+def primitive_surface(shape: Shape, spacing_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points about ``spacing_m`` apart on one primitive's surface and their normals, shape frame."""
     match shape:
         case Box(size_m=size):
             return _box_surface(np.asarray(size), spacing_m)

@@ -1,0 +1,79 @@
+"""Recognition and refinement on points worked out by hand: the table frame, the resting pose, a
+cube found at its pose from the sides a camera sees, and a shape no type fits left unknown."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from ait.model_library import Box, load_object
+from ait.services.perception.plane import Plane
+from ait.services.perception.recognition import recognise, table2world_from_plane
+from ait.services.perception.refine import refine, resting_pose
+from ait.services.perception.segment import candidates
+from ait.services.perception.templates import load_templates, primitive_surface, surface_points
+
+FLAT = Plane(np.array([0.0, 0.0, 1.0]), 0.0)
+TOWARD_CAMERA = np.array([-0.6, 0.0, 0.8])  # the rig's camera looks down at about 55 deg from behind
+
+
+def test_the_table_frame_measures_heights_along_the_normal():
+    tilt = math.radians(5)
+    table = Plane(np.array([math.sin(tilt), 0.0, math.cos(tilt)]), -0.1)
+    table2world = table2world_from_plane(table)
+    points = np.random.default_rng(0).uniform(-1, 1, (20, 3))
+    local = (points - table2world[:3, 3]) @ table2world[:3, :3]
+    assert local[:, 2] == pytest.approx(table.heights_m(points))
+    assert table2world[:3, :3].T @ table2world[:3, :3] == pytest.approx(np.eye(3))
+    assert np.linalg.det(table2world[:3, :3]) == pytest.approx(1.0)
+    assert table2world[1, 0] == 0.0, "x: the world's x laid on the table"
+    assert table2world_from_plane(Plane(np.array([0.0, 0.0, 1.0]), -0.1))[:3, 3] == pytest.approx([0, 0, 0.1])
+
+
+def test_the_resting_pose_stands_the_object_on_the_table_turned_about_its_normal():
+    table2world = table2world_from_plane(Plane(np.array([0.0, 0.0, 1.0]), -0.1))
+    pose = resting_pose(table2world, np.array([0.5, -0.2]), math.radians(30), 0.025)
+    assert pose[:3, 3] == pytest.approx([0.5, -0.2, 0.125])
+    assert pose[:3, :3] == pytest.approx(Rotation.from_euler("z", 30, degrees=True).as_matrix())
+
+
+def seen_points(shape_points: np.ndarray, normals: np.ndarray, rest_height_m: float, xy_m, yaw_deg: float,
+                rng: np.random.Generator) -> np.ndarray:
+    """What a camera toward ``TOWARD_CAMERA`` sees of a surface standing on the flat table, with
+    3 mm of noise, above the plane stage's 12 mm margin."""
+    turn = Rotation.from_euler("z", yaw_deg, degrees=True)
+    points = turn.apply(shape_points) + (*xy_m, rest_height_m)
+    facing = turn.apply(normals) @ TOWARD_CAMERA > 0.1
+    points = points[facing] + rng.normal(scale=0.003, size=(facing.sum(), 3))
+    return points[points[:, 2] > 0.012]
+
+
+@pytest.fixture(scope="module")
+def templates():
+    return load_templates()
+
+
+def test_a_cube_seen_from_the_camera_is_found_at_its_pose(templates):
+    model = load_object("cube_50mm")
+    points = seen_points(*surface_points(model, 0.005), 0.025, (0.5, -0.2), 20.0, np.random.default_rng(1))
+    [candidate] = candidates(points, FLAT)
+    table2world = table2world_from_plane(FLAT)
+    match = recognise(candidate, table2world, templates)
+    assert templates.types[match.type_index] == "cube_50mm"
+    assert math.degrees(match.yaw_rad) == pytest.approx(20, abs=5)
+    assert match.xy_m == pytest.approx([0.5, -0.2], abs=0.005)
+    found = refine(candidate, match, templates, table2world)
+    assert found.type == "cube_50mm"
+    assert found.position_m == pytest.approx([0.5, -0.2, 0.025], abs=0.002)
+    assert Rotation.from_quat(found.orientation_xyzw).as_euler("xyz", degrees=True) == pytest.approx([0, 0, 20], abs=1)
+    assert found.score > 0.95
+
+
+def test_a_shape_no_type_has_is_unknown(templates):
+    slab = Box(position_m=(0.0, 0.0, 0.0), orientation=(0.0, 0.0, 0.0, 1.0), size_m=(0.04, 0.12, 0.05))
+    points = seen_points(*primitive_surface(slab, 0.005), 0.025, (0.5, -0.2), 0.0, np.random.default_rng(2))
+    [candidate] = candidates(points, FLAT)
+    table2world = table2world_from_plane(FLAT)
+    match = recognise(candidate, table2world, templates)
+    assert match is None or refine(candidate, match, templates, table2world) is None, "as high as a 5 cm cube, but long"
