@@ -98,3 +98,4 @@ class Gamepad:
     def close(self) -> None:
         if self.joystick:
             self.joystick.quit()
+        pygame.display.quit()

@@ -156,6 +156,7 @@ def test_losing_focus_lets_every_key_go(dummy_display):
 def test_the_keyboard_without_a_display_is_refused_at_start(monkeypatch):
     monkeypatch.setenv("SDL_VIDEODRIVER", "x11")
     monkeypatch.delenv("DISPLAY", raising=False)
+    pygame.display.quit()  # SDL would keep the dummy driver that an earlier test started
     with Lockstep() as sim:
         sim.add(Teleop, TeleopParams(device="keyboard"))
         with pytest.raises(DeviceUnavailable, match="SDL cannot open one: .*use device=gamepad"):
