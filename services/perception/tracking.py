@@ -1,9 +1,11 @@
 """Objects followed across frames: stable ids, smoothed poses, and patience with what is hidden.
 
-Each frame's detections are matched to the tracks of their type by position, in two passes of
-Hungarian assignment: first near where each track's constant-velocity Kalman filter predicts it,
-then, for what is left, near where a confirmed track was last seen, so that an object moved while
-unseen (carried, pushed, placed) takes its id back instead of getting a new one. A new track is
+Each frame's detections are matched to the tracks by position, in two passes of Hungarian
+assignment: first near where each track's constant-velocity Kalman filter predicts it, a track of
+the detection's type before any other (recognition now and then takes one object for another of
+its size: a track's type is the one its detections gave with the most summed score), then, for
+what is left, near where a confirmed track of the detection's type was last seen, so that an object
+moved while unseen (carried, pushed, placed) takes its id back instead of getting a new one. A new track is
 confirmed, and reported, after ``confirm_hits`` matches. A track without a match is missed only
 where the caller's ``visible`` says the camera would have seen it; missed for ``drop_after_s`` of
 frame time it is dropped. One that could not be seen (hidden by the arm, out of the picture) is kept
@@ -32,7 +34,7 @@ OUT_OF_GATE = 1e9  # the cost of a pair outside the gate: assigned only when not
 @dataclass(frozen=True)
 class TrackerParams:
     gate_m: float = param(0.05, "a detection this close to where a track is predicted can be its object "
-                                "(same-type objects stand at least 10 cm apart)")
+                                "(objects of one size stand at least 10 cm apart)")
     reacquire_m: float = param(0.3, "a detection left unmatched this close to where a confirmed, unmatched "
                                     "track was last seen takes that track's id (an object moved while unseen)")
     confirm_hits: int = param(3, "matches before a new track is confirmed and reported")
@@ -76,7 +78,7 @@ class Tracker:
         self._frame_utime = frame_utime
         tracks, left = self._tracks, list(detections)
 
-        pairs = _assign(tracks, left, lambda t: t.predicted_m(frame_utime), p.gate_m)
+        pairs = _assign(tracks, left, lambda t: t.predicted_m(frame_utime), p.gate_m, any_type=True)
         for track, detection in pairs:
             track.update(detection, frame_utime, p)
         unmatched = _others(tracks, [t for t, _ in pairs])
@@ -107,13 +109,17 @@ class Tracker:
 
 class _Track:
     def __init__(self, detection: Detection, utime: int, p: TrackerParams):
-        self.type = detection.type
+        self.type_scores: dict[str, float] = {}
         self.track_id: int | None = None
         self.hits = 0
         self.kf = KalmanFilter(dim_x=6, dim_z=3)
         self.kf.H = np.kron(np.eye(3), [[1.0, 0.0]])
         self.kf.R = np.eye(3) * p.position_sigma_m ** 2
         self.restart(detection, utime, p)
+
+    @property
+    def type(self) -> str:
+        return max(self.type_scores, key=self.type_scores.get)
 
     @property
     def position_m(self) -> np.ndarray:
@@ -142,6 +148,7 @@ class _Track:
     def _seen(self, detection: Detection, utime: int) -> None:
         self.utime = self.last_seen_utime = utime
         self.score = float(detection.score)
+        self.type_scores[detection.type] = self.type_scores.get(detection.type, 0.0) + self.score
         self.hits += 1
         self.missed_us = 0
 
@@ -164,16 +171,17 @@ def _transition(dt_us: int) -> np.ndarray:
 
 
 def _assign(tracks: list[_Track], detections: list[Detection], where: Callable[[_Track], np.ndarray],
-            gate_m: float) -> list[tuple[_Track, Detection]]:
-    """The pairs of a track and a detection of its type within ``gate_m`` of ``where(track)`` whose
-    total distance is least (Hungarian); each track and detection in one pair at most."""
+            gate_m: float, any_type: bool = False) -> list[tuple[_Track, Detection]]:
+    """The pairs of a track and a detection within ``gate_m`` of ``where(track)`` whose total
+    distance is least (Hungarian), each track and detection in one pair at most; a pair of two types
+    only with ``any_type``, and then costing ``gate_m`` more, so that any pair of one type wins."""
     if not tracks or not detections:
         return []
     distance = np.linalg.norm(np.array([where(t) for t in tracks])[:, None, :]
                               - np.array([d.position_m for d in detections])[None, :, :], axis=2)
-    same_type = np.array([[t.type == d.type for d in detections] for t in tracks])
-    feasible = same_type & (distance <= gate_m)
-    rows, cols = linear_sum_assignment(np.where(feasible, distance, OUT_OF_GATE))
+    other_type = np.array([[t.type != d.type for d in detections] for t in tracks])
+    feasible = (distance <= gate_m) & (any_type | ~other_type)
+    rows, cols = linear_sum_assignment(np.where(feasible, distance + gate_m * other_type, OUT_OF_GATE))
     return [(tracks[r], detections[c]) for r, c in zip(rows, cols) if feasible[r, c]]
 
 

@@ -1,5 +1,6 @@
 """Tracking against hand-computed values: ids, confirmation, Kalman smoothing, gating and the
-Hungarian assignment, reacquisition, misses only where the camera could see, orientation wrap-around."""
+Hungarian assignment, types by vote, reacquisition, misses only where the camera could see,
+orientation wrap-around."""
 
 import numpy as np
 import pytest
@@ -68,11 +69,21 @@ def test_assignment_minimises_the_total_distance_within_the_gate():
     assert moved[ids[0.0]] == pytest.approx(0.03, abs=0.01)
 
 
-def test_a_detection_of_another_type_is_another_object():
+def test_a_track_takes_the_type_its_detections_gave_with_the_most_summed_score():
     tracker = Tracker(TrackerParams(confirm_hits=1))
-    run(tracker, [[cube(0.5)]] * 2)
-    [ball] = tracker.update(START_US + 2 * FRAME_US, [cube(0.5, type_name="ball_75mm")], nowhere)[1:]
-    assert (ball.type, ball.track_id) == ("ball_75mm", 1)
+    ball = cube(0.5, type_name="ball_75mm")
+    history = run(tracker, [[cube(0.5)]] * 3 + [[ball]] * 2)  # cube 2.7, ball 1.8
+    assert [(t.track_id, t.type) for t in history[-1]] == [(0, "cube_75mm")]
+    history = run(tracker, [[ball]] * 2, start_us=START_US + 5 * FRAME_US)  # ball 3.6
+    assert [(t.track_id, t.type) for t in history[-1]] == [(0, "ball_75mm")]
+
+
+def test_within_the_gate_a_detection_of_the_tracks_type_wins_over_a_nearer_one_of_another():
+    tracker = Tracker(TrackerParams(confirm_hits=1, gate_m=0.05))
+    run(tracker, [[cube(0.5)]] * 3)
+    after = tracker.update(START_US + 3 * FRAME_US, [cube(0.5, type_name="ball_75mm"), cube(0.52)], everywhere)
+    assert [(t.track_id, t.type) for t in after] == [(0, "cube_75mm"), (1, "ball_75mm")]
+    assert after[0].position_m[0] > 0.5
 
 
 def test_a_track_missed_where_it_would_be_seen_is_dropped_after_drop_after_s_of_frame_time():
