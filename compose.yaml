@@ -10,7 +10,6 @@
 #
 # Services that later issues add, each `command: ["ait", "run", NAME]` with a heartbeat
 # healthcheck like monitor's:
-#   perception  segmentation, template matching, ICP, tracking
 #   trials      the experimenter: scenes, instructions, scores
 
 name: ait-rig
@@ -76,6 +75,18 @@ services:
       interval: 10s
       timeout: 5s
       start_period: 10s
+      retries: 3
+
+  perception:
+    <<: *service
+    # CAMERA_RGBD (and the arm's joints) to OBJECTS: table, self-filter, segmentation, templates, ICP,
+    # tracking; the first start builds the template cache (~/.cache), later ones read it
+    command: ["ait", "run", "perception"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "perception", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 30s
       retries: 3
 
   monitor:

@@ -12,6 +12,7 @@ REGISTRY: dict[str, str] = {
     "decoder": "ait.services.decoder:Decoder",
     "emulator": "ait.services.emulator:Emulator",
     "monitor": "ait.services.monitor:Monitor",
+    "perception": "ait.services.perception.service:Perception",
     "servo": "ait.services.servo:Servo",
     "subject": "ait.services.subject:Subject",
     "teleop": "ait.services.teleop:Teleop",

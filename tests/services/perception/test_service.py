@@ -3,6 +3,8 @@ at 10 Hz with ids that stay over a static scene, an object moved keeps its id, t
 front of it does not drop it, and bad frames leave the last good objects published, stale, with the
 reasons counted. SIM_TRUTH is read here only to judge what perception says."""
 
+import logging
+
 import numpy as np
 import pytest
 
@@ -15,6 +17,7 @@ from ait.services.emulator.service import EmulatorParams
 from ait.services.perception.service import Perception, PerceptionParams
 from tests.fixtures.ik import grasp_ik, palm_down_at
 from tests.fixtures.services import JointHold
+from tests.services.camera.conftest import sim_truth, wam_state
 
 DESCRIPTION = load_description()
 NEUTRAL_RAD = DESCRIPTION.arm.neutral_rad
@@ -111,3 +114,101 @@ def test_the_arm_passing_in_front_of_the_cube_does_not_drop_its_track(rig):
     assert len(unseen) * FRAME_US / 1e6 > rig.perception.params.drop_after_s, \
         "hidden for longer than a missed track is kept"
     assert cube_tracks(during[-1])[0].last_seen_utime == during[-1].frame_utime, "seen again"
+
+
+@pytest.fixture(scope="module")
+def recorded_frames() -> list[msgs.camera_rgbd_t]:
+    """Five frames of the camera's (noisy) view of the 7.5 cm cube scene, the arm at neutral."""
+    sim = Lockstep(seed=2)
+    sim.add(Camera)
+    frames = []
+    sim.tap("CAMERA_RGBD", lambda channel, data, now: frames.append(msgs.camera_rgbd_t.decode(data)))
+    sim.publish("WAM_STATE", wam_state())
+    sim.publish("SIM_TRUTH", sim_truth("arat_cube_75mm"))
+    sim.run_for(0.5)
+    sim.close()
+    return frames
+
+
+class Replay:
+    """Perception alone, fed frames by the test at the times it asks for."""
+
+    def __init__(self, frames: list[msgs.camera_rgbd_t]):
+        self.frames = frames
+        self.sim = Lockstep(seed=1)
+        self.perception: Perception = self.sim.add(Perception)
+        self.objects: list[msgs.objects_t] = []
+        self.heartbeats: list[msgs.heartbeat_t] = []
+        self.sim.tap("OBJECTS", lambda channel, data, now: self.objects.append(msgs.objects_t.decode(data)))
+        self.sim.tap("HEARTBEAT", lambda channel, data, now: self.heartbeats.append(msgs.heartbeat_t.decode(data)))
+        self.sim.publish("WAM_STATE", wam_state())
+        self.sim.start()
+        self.start_us = self.sim.now
+
+    def send(self, at_s: float, change=lambda frame: None) -> msgs.camera_rgbd_t:
+        """A recorded frame, taken at ``at_s`` after the start and changed by ``change``, on the bus."""
+        self.sim.run_until(self.start_us + round(at_s * 1e6))
+        frame = msgs.camera_rgbd_t.decode(self.frames[round(at_s * 10) % len(self.frames)].encode())
+        frame.utime = self.sim.now
+        change(frame)
+        self.sim.publish("CAMERA_RGBD", frame)
+        return frame
+
+    @property
+    def state(self) -> tuple[int, str]:
+        host = self.sim.hosts[0]
+        return host.state, host.detail
+
+
+def no_readings(frame: msgs.camera_rgbd_t) -> None:
+    frame.depth = bytes(frame.depth_size)
+
+
+def a_wall_1m_away(frame: msgs.camera_rgbd_t) -> None:
+    frame.depth = np.full(frame.width * frame.height, 1000, "<u2").tobytes()
+
+
+def no_focal_length(frame: msgs.camera_rgbd_t) -> None:
+    frame.fx = float("nan")
+
+
+def too_narrow(frame: msgs.camera_rgbd_t) -> None:
+    frame.width -= 1
+
+
+def test_bad_frames_are_skipped_by_reason_and_the_last_good_objects_go_on_stale(recorded_frames, caplog):
+    replay = Replay(recorded_frames)
+    for i in range(5):
+        replay.send(0.1 * i)
+    [good] = [m for m in replay.objects if m.utime == replay.sim.now]
+    assert not good.stale and [o.type for o in good.objects] == [CUBE]
+    with caplog.at_level(logging.INFO, logger="ait.perception"):
+        for at_s, change in [(0.5, no_readings), (0.6, no_readings), (0.7, a_wall_1m_away)]:
+            replay.send(at_s, change)
+            [stale] = [m for m in replay.objects if m.utime == replay.sim.now]
+            assert stale.stale and stale.frame_utime == good.frame_utime
+            assert stale.objects[0].encode() == good.objects[0].encode(), "the last good objects, as they were"
+            if change is no_readings:
+                assert replay.state == (msgs.heartbeat_t.STATE_DEGRADED,
+                                        "skipping frames: depth has no reading (every pixel is 0)")
+        replay.send(0.8, no_focal_length)  # refused by validation: never reaches the service
+        replay.send(0.9, too_narrow)
+        replay.sim.run_until(replay.start_us + 1_500_000)
+        stale_times = [m.utime - replay.start_us for m in replay.objects if m.utime > replay.start_us + 700_000]
+        assert stale_times == [1_000_000, 1_200_000, 1_400_000], "5 Hz without frames"
+        assert replay.state == (msgs.heartbeat_t.STATE_DEGRADED, "skipping frames: no camera frame for 0.2 s")
+        replay.send(1.5)
+    [again] = [m for m in replay.objects if m.utime == replay.sim.now]
+    assert not again.stale and [o.track_id for o in again.objects] == [o.track_id for o in good.objects]
+    assert replay.state[0] == msgs.heartbeat_t.STATE_RUNNING
+
+    [heartbeat] = [h for h in replay.heartbeats if h.utime == replay.start_us + 1_000_000]
+    assert (heartbeat.state, heartbeat.detail) == (msgs.heartbeat_t.STATE_DEGRADED,
+                                                   "skipping frames: no camera frame for 0.2 s")
+    metrics = dict(zip(heartbeat.metric_names, heartbeat.metric_values))
+    assert metrics["frames_skipped"] == 3
+    assert metrics["skipped: depth has no reading (every pixel is #)"] == 2
+    assert metrics["skipped: no table in view: the largest plane is tilted # deg from horizontal"] == 1
+    assert sum(r.count for r in heartbeat.rejects if r.channel == "CAMERA_RGBD") == 2
+    skipping = [r.getMessage() for r in caplog.records if "skipping frames" in r.getMessage()]
+    assert len(skipping) == 3, "once per change of reason: no readings, the wall, no frames"
