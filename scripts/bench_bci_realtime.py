@@ -5,9 +5,10 @@ Runs ``ait run subject`` (or, with ``--bins-from LOG``, the native lcm-logplayer
 bins at their rate) and ``ait run decoder`` on a private udpm URL, listens for ``--seconds`` and
 prints per channel the achieved rate and the jitter of arrival intervals (|interval - period|,
 p50/p99/max), then the bin-to-command latency (arrival of a command minus arrival of the bin with
-its utime) and the decoder's lost bins.
+its utime) and the decoder's lost bins. With ``--teleop DEVICE`` it runs ``ait run teleop`` instead
+(the keyboard on SDL's dummy video driver, so it runs headless) and measures USER_COMMAND alone.
 
-Usage: python scripts/bench_bci_realtime.py [--seconds 20] [--bins-from LOG]
+Usage: python scripts/bench_bci_realtime.py [--seconds 20] [--bins-from LOG | --teleop keyboard]
 """
 
 import argparse
@@ -29,6 +30,7 @@ from ait.tools.lcm_install import native_binary
 
 REPO = Path(__file__).resolve().parents[1]
 AIT = str(Path(sys.executable).with_name("ait"))
+TELEOP_PERIOD_S = 0.02  # teleop's default 50 Hz
 
 
 def start(command: list[str], url: str) -> subprocess.Popen:
@@ -67,6 +69,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--warm-up-s", type=float, default=4.0, help="left out while the processes start")
     parser.add_argument("--bins-from", type=Path, help="play NEURAL_BINS of this log instead of running the subject")
+    parser.add_argument("--teleop", choices=("script", "keyboard"), help="run teleop instead of subject and decoder")
     args = parser.parse_args()
 
     url = f"udpm://239.255.76.67:{random.randint(20000, 60000)}?ttl=0"
@@ -74,12 +77,17 @@ def main() -> None:
         decoder_path = Path(folder) / "subject_1.npz"
         subprocess.run([sys.executable, str(REPO / "scripts" / "make_decoder.py"), str(decoder_path),
                         "--seed", "0"], check=True, capture_output=True)
-        processes = [start([AIT, "run", "decoder", "--set", f"decoder_path={decoder_path}"], url)]
-        if args.bins_from:
-            processes.append(start([str(native_binary("lcm-logplayer")), f"--lcm-url={url}",
-                                    "--regexp=NEURAL_BINS", str(args.bins_from)], url))
+        decoder = [AIT, "run", "decoder", "--set", f"decoder_path={decoder_path}"]
+        if args.teleop:
+            os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+            commands = [[AIT, "run", "teleop", "--set", f"device={args.teleop}", "--set",
+                         f"script_path={REPO / 'teleop' / 'reach_and_grasp.yaml'}"]]
+        elif args.bins_from:
+            commands = [decoder, [str(native_binary("lcm-logplayer")), f"--lcm-url={url}", "--regexp=NEURAL_BINS",
+                                  str(args.bins_from)]]
         else:
-            processes.append(start([AIT, "run", "subject"], url))
+            commands = [decoder, [AIT, "run", "subject"]]
+        processes = [start(command, url) for command in commands]
         try:
             heard = listen(url, args.seconds, args.warm_up_s)
         finally:
@@ -88,10 +96,12 @@ def main() -> None:
                 process.wait(10)
 
     bins, commands = heard["NEURAL_BINS"], heard["USER_COMMAND"]
-    period_s = bins[0][1].bin_width_us / 1e6 if bins else 0.03
-    source = f"lcm-logplayer {args.bins_from}" if args.bins_from else "ait run subject"
-    print(f"{args.seconds:g} s after {args.warm_up_s:g} s of warm-up; bins from {source}; 2 cores")
-    print(f"NEURAL_BINS   {len(bins):5d}  {interval_figures([t for t, _ in bins], period_s)}")
+    period_s = bins[0][1].bin_width_us / 1e6 if bins else TELEOP_PERIOD_S
+    source = (f"teleop {args.teleop}" if args.teleop else
+              f"bins from lcm-logplayer {args.bins_from}" if args.bins_from else "bins from ait run subject")
+    print(f"{args.seconds:g} s after {args.warm_up_s:g} s of warm-up; {source}; {os.cpu_count()} cores")
+    if not args.teleop:
+        print(f"NEURAL_BINS   {len(bins):5d}  {interval_figures([t for t, _ in bins], period_s)}")
     print(f"USER_COMMAND  {len(commands):5d}  {interval_figures([t for t, _ in commands], period_s)}")
     bin_arrival = {m.utime: t for t, m in bins}
     latency_ms = 1e3 * np.array([t - bin_arrival[m.utime] for t, m in commands if m.utime in bin_arrival])
