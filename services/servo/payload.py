@@ -10,13 +10,8 @@ It is read once, at the grasp: a later push on the held object is a contact to y
 import numpy as np
 
 from ait import msgs
+from ait.robot.grip import fingers_touching
 from ait.robot.kinematics import STANDARD_GRAVITY_M_S2
-
-
-def fingers_touching(hand: msgs.hand_state_t, contact_n: float) -> int:
-    """The fingers whose pad presses with at least ``contact_n``. Not the breakaway flags: a clutch stays
-    broken away while its motor closes, also once the object has slipped out of the hand."""
-    return sum(force >= contact_n for force in hand.pad_force[1:])
 
 
 class Payload:

@@ -55,7 +55,7 @@ def test_a_refused_command_sends_no_target_and_silence_lets_the_deadman_stop_the
 
 
 @pytest.mark.parametrize("params, message", [
-    (AssistParams(mode="ait"), "mode 'ait' is not one of dc"),
+    (AssistParams(mode="shared"), "mode 'shared' is not one of dc, ait"),
     (AssistParams(wrist_pose="upside_down"), "wrist_pose 'upside_down' is not one of home, neutral"),
     (AssistParams(max_angular_speed=0.0), "max_angular_speed must be positive"),
 ])

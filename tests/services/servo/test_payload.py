@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.services.servo.payload import Payload, fingers_touching
+from ait.robot.grip import fingers_touching
+from ait.services.servo.payload import Payload
 
 G = 9.81
 

@@ -1,0 +1,159 @@
+"""Autonomy infused teleoperation: one decision per user command, from the hand's pose, the user's
+command, the objects perception sees and what the hand feels.
+
+Each cycle: the posterior over the objects (``intent``) picks G*; the capture envelopes of G*'s
+grasps that the arm can reach (``envelopes``, c_kin from the batched IK) give the automated pose A
+and the progress t; alpha follows from I = 1 - t (``arbitration``), unless the user has broken
+away; D = (1 - alpha) A + alpha U, with U the pose the user's velocity leads to. The servo's pose
+gain turns D into the blended twist (1 - alpha) k (A - E) + alpha v_u when U = E + v_u / k, which is
+why the look-ahead is the inverse of that gain. Without a goal, a grasp in reach or objects (stale
+or none), alpha is 1: no motion toward a phantom.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ait.model_library.fields import ModelLibraryError
+from ait.model_library.objects import Grasp, load_object
+from ait.robot.description import RobotDescription
+from ait.robot.ik import IkParams, solve_grasp_poses
+from ait.services.assist.arbitration import BreakAway, BreakAwayParams, arbitration_alpha, blend
+from ait.services.assist.envelopes import CostGains, Envelope, in_envelope, progress, ranked, world_envelopes
+from ait.services.assist.hand_assist import HandAction, HandAssist, HandAssistParams
+from ait.services.assist.intent import goal_posterior
+
+
+@dataclass(frozen=True)
+class SeenObject:
+    """One object of OBJECTS."""
+
+    track_id: int
+    type: str
+    position_m: np.ndarray
+    orientation_xyzw: np.ndarray
+
+
+@dataclass(frozen=True)
+class AutonomyParams:
+    cost_per_m: float = 10.0  # beta of the Euclidean trajectory cost
+    gains: CostGains = CostGains()
+    cost_threshold: float = 2.0  # grasps costlier than this are not offered
+    slope: float = 10.0  # a of the arbitration sigmoid
+    alpha_min: float = 0.2  # the user's least share of control
+    user_lookahead_s: float = 0.25  # U = E + v_u x this: the inverse of the servo's pose gain
+    replan_m: float = 0.01  # an object moved this far has its grasps' reach checked again
+    ik: IkParams = IkParams()
+    breakaway: BreakAwayParams = BreakAwayParams()
+    hand: HandAssistParams = HandAssistParams()
+
+
+@dataclass(frozen=True, eq=False)
+class Decision:
+    """What to send: the blended pose D (None: no assistance, the user's velocity as it is), the
+    hand action, and what ASSIST_STATUS reports."""
+
+    position_m: np.ndarray | None
+    orientation_xyzw: np.ndarray
+    hand: HandAction
+    goal_track_ids: list[int] = field(default_factory=list)
+    goal_probabilities: list[float] = field(default_factory=list)
+    chosen_track_id: int = -1
+    chosen_grasp: str = ""
+    in_envelope: bool = False
+    progress: float = 1.0
+    alpha: float = 1.0
+    breakaway: bool = False
+
+
+class Autonomy:
+    def __init__(self, params: AutonomyParams, description: RobotDescription, wrist_xyzw: np.ndarray,
+                 joint_lower_rad: np.ndarray, joint_upper_rad: np.ndarray):
+        self.params = params
+        self.description = description
+        self.wrist_xyzw = np.asarray(wrist_xyzw, dtype=float)
+        self.joint_range = (joint_lower_rad, joint_upper_rad)
+        self.hand = HandAssist(params.hand)
+        self.breakaway = BreakAway(params.breakaway)
+        self.start_m: np.ndarray | None = None  # S of the trajectory the posterior scores
+        self._reach: dict[tuple[int, str], tuple[np.ndarray, bool]] = {}  # (track, grasp) -> (object position, c_kin = 0)
+
+    def decide(self, hand2world: np.ndarray, q: np.ndarray, velocity_m_s: np.ndarray, grasp_velocity: float,
+               objects: list[SeenObject] | None, holding: bool, hand_open: bool, dt: float) -> Decision:
+        hand_m = hand2world[:3, 3]
+        hand_xyzw = Rotation.from_matrix(hand2world[:3, :3]).as_quat()
+        if self.start_m is None or self.hand.just_released:
+            self.start_m = hand_m.copy()
+        goals = [] if holding or not objects else [o for o in objects if _grasps(o.type)]
+        if not goals:
+            return self._unassisted(grasp_velocity, holding, hand_open, dt)
+        posterior = goal_posterior(self.start_m, hand_m, np.array([g.position_m for g in goals]), self.params.cost_per_m)
+        chosen = goals[int(np.argmax(posterior))]
+        ids, probabilities = [g.track_id for g in goals], posterior.tolist()
+        offers = self._offers(chosen, hand_m, hand_xyzw, q)
+        if not offers:
+            return self._unassisted(grasp_velocity, holding, hand_open, dt, ids, probabilities, chosen.track_id)
+        envelope, grasp = offers[0]
+        t = min(max(progress(envelope, hand_m), 0.0), 1.0)
+        broken = self._broken_away(velocity_m_s, envelope.grasp_m - hand_m, hand_m, dt)
+        alpha = 1.0 if broken else arbitration_alpha(1.0 - t, self.params.slope, self.params.alpha_min)
+        user_m = hand_m + np.asarray(velocity_m_s) * self.params.user_lookahead_s
+        position, orientation = blend(envelope.grasp_m, envelope.orientation_xyzw, user_m, self.wrist_xyzw, alpha)
+        inside = in_envelope(envelope, hand_m)
+        hand = self.hand.update(grasp_velocity, grasp if inside and not broken else None, t, holding, hand_open, dt)
+        return Decision(position, orientation, hand, ids, probabilities, chosen.track_id, envelope.name, inside, t,
+                        alpha, broken)
+
+    def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float,
+                    ids=(), probabilities=(), chosen: int = -1) -> Decision:
+        hand = self.hand.update(grasp_velocity, None, 1.0, holding, hand_open, dt)
+        return Decision(None, self.wrist_xyzw, hand, list(ids), list(probabilities), chosen,
+                        breakaway=self.breakaway.broken)
+
+    def _offers(self, chosen: SeenObject, hand_m: np.ndarray, hand_xyzw: np.ndarray,
+                q: np.ndarray) -> list[tuple[Envelope, Grasp]]:
+        """The grasps of G* within the cost threshold, in reach, cheapest first."""
+        grasps = _grasps(chosen.type)
+        envelopes = world_envelopes(grasps, chosen.position_m, chosen.orientation_xyzw)
+        feasible = self._in_reach(chosen, grasps, envelopes, q)
+        by_name = dict(zip((g.name for g in grasps), grasps))
+        return [(e, by_name[e.name]) for _, e in ranked(envelopes, hand_m, hand_xyzw, feasible,
+                                                        self.params.cost_threshold, self.params.gains)]
+
+    def _in_reach(self, chosen: SeenObject, grasps: tuple[Grasp, ...], envelopes: list[Envelope],
+                  q: np.ndarray) -> list[bool]:
+        """c_kin of each grasp, solved once per object pose (all of an object's grasps in one batch)."""
+        keys = [(chosen.track_id, g.name) for g in grasps]
+        stale = [k for k in keys if k not in self._reach
+                 or np.linalg.norm(self._reach[k][0] - chosen.position_m) > self.params.replan_m]
+        if stale:
+            goals = np.array([_pose(e) for e in envelopes])
+            reached, _ = solve_grasp_poses(self.description, goals, q, *self.joint_range, self.params.ik)
+            for key, ok in zip(keys, reached):
+                self._reach[key] = (np.array(chosen.position_m, dtype=float), bool(ok))
+        return [self._reach[k][1] for k in keys]
+
+    def _broken_away(self, velocity_m_s: np.ndarray, to_grasp_m: np.ndarray, hand_m: np.ndarray, dt: float) -> bool:
+        was = self.breakaway.broken
+        broken = self.breakaway.update(np.asarray(velocity_m_s), to_grasp_m, dt)
+        if broken and not was:
+            self.start_m = hand_m.copy()  # a new trajectory: the posterior forgets the one given up
+        return broken
+
+
+def _grasps(type_name: str) -> tuple[Grasp, ...]:
+    """The grasps of an object that moves as a whole (a door's lever grasp moves with the lever);
+    none for a fixture or a type the model library does not have."""
+    try:
+        model = load_object(type_name)
+    except ModelLibraryError:
+        return ()
+    return () if model.fixed else tuple(g for g in model.grasps if g.link == "base")
+
+
+def _pose(envelope: Envelope) -> np.ndarray:
+    pose = np.eye(4)
+    pose[:3, :3] = Rotation.from_quat(envelope.orientation_xyzw).as_matrix()
+    pose[:3, 3] = envelope.grasp_m
+    return pose

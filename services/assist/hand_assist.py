@@ -1,0 +1,75 @@
+"""Hand assistance in AIT (the paper's "Experimental Setup"): preshape on entering the envelope,
+the user's close held back until the hand is near the grasp pose, a squeeze while holding, and a
+release only on a deliberate open signal.
+
+The release signal is low-pass filtered, the paper's session-2 change: a decoder's brief swings
+toward "open" in transport no longer drop the object.
+"""
+
+import math
+from dataclasses import dataclass
+
+from ait import msgs
+from ait.model_library.objects import Grasp
+
+Status, Target = msgs.assist_status_t, msgs.servo_target_t
+
+
+@dataclass(frozen=True)
+class HandAssistParams:
+    close_threshold: float = 0.2  # a grasp velocity above this is a close signal
+    close_progress: float = 0.25  # and is let through once the progress t is below this
+    release_threshold: float = 0.4  # the filtered open signal (-grasp velocity) that releases
+    release_time_constant_s: float = 0.3
+    default_squeeze: float = 0.5  # for an object closed on outside any envelope
+
+
+@dataclass(frozen=True)
+class HandAction:
+    state: int  # ASSIST_STATUS HAND_*
+    mode: int  # SERVO_TARGET HAND_*
+    velocity: float = 0.0  # -1 .. 1 (HAND_VELOCITY)
+    preset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # F1, F2, F3, spread (HAND_PRESET)
+    squeeze: float = 0.0  # HAND_SQUEEZE
+
+
+def preset_of(grasp: Grasp) -> tuple[float, float, float, float]:
+    shape = grasp.preshape
+    return shape.f1_rad, shape.f2_rad, shape.f3_rad, shape.spread_rad
+
+
+class HandAssist:
+    """The hand's part of the assistance: ``update`` once per command."""
+
+    def __init__(self, params: HandAssistParams = HandAssistParams()):
+        self.params = params
+        self.state = Status.HAND_USER
+        self.open_signal = 0.0  # low-passed max(-grasp velocity, 0)
+        self.squeeze = params.default_squeeze
+        self.just_released = False  # the hand opened after a release in the last update
+
+    def update(self, grasp_velocity: float, grasp: Grasp | None, progress: float, holding: bool,
+               hand_open: bool, dt: float) -> HandAction:
+        """``grasp``: the chosen grasp while the hand is in its envelope under assistance, else None;
+        ``holding``: fingers press on something. Returns what the hand should do."""
+        p = self.params
+        decay = math.exp(-dt / p.release_time_constant_s)
+        self.open_signal = decay * self.open_signal + (1.0 - decay) * max(-grasp_velocity, 0.0)
+        self.just_released = False
+        if self.state == Status.HAND_SQUEEZE and holding and self.open_signal > p.release_threshold:
+            self.state = Status.HAND_RELEASE
+        if self.state == Status.HAND_RELEASE:
+            if not hand_open:
+                return HandAction(self.state, Target.HAND_VELOCITY, velocity=-1.0)
+            self.state, self.open_signal, self.just_released = Status.HAND_USER, 0.0, True
+        elif holding and (self.state == Status.HAND_SQUEEZE or grasp_velocity >= 0.0):
+            # closed on an object: hold it through the decoder's swings until a deliberate release
+            self.state = Status.HAND_SQUEEZE
+            return HandAction(self.state, Target.HAND_SQUEEZE, squeeze=self.squeeze)
+        closing = grasp_velocity > p.close_threshold
+        if grasp is None or (closing and progress <= p.close_progress):
+            self.state = Status.HAND_USER
+            return HandAction(self.state, Target.HAND_VELOCITY, velocity=grasp_velocity)
+        self.squeeze = grasp.squeeze
+        self.state = Status.HAND_CLOSE_SUPPRESSED if closing else Status.HAND_PRESHAPE
+        return HandAction(self.state, Target.HAND_PRESET, preset=preset_of(grasp))

@@ -1,0 +1,98 @@
+"""The assistance's decisions without a bus: goals, grasps, arbitration and the hand, cycle by cycle."""
+
+import numpy as np
+import pytest
+
+from ait import msgs
+from ait.robot import grasp_pose, load_description
+from ait.services.assist.autonomy import Autonomy, AutonomyParams, SeenObject
+
+DESCRIPTION = load_description()
+NEUTRAL = DESCRIPTION.arm.neutral_rad
+LIMITS = DESCRIPTION.arm.position_limits_rad
+PALM_DOWN = grasp_pose(DESCRIPTION, NEUTRAL)
+DT = 0.02
+UPRIGHT = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+def autonomy(**params) -> Autonomy:
+    wrist = np.array([0.7071068, 0.7071068, 0.0, 0.0])
+    return Autonomy(AutonomyParams(**params), DESCRIPTION, wrist, LIMITS[:, 0], LIMITS[:, 1])
+
+
+def hand_at(position) -> np.ndarray:
+    pose = PALM_DOWN.copy()
+    pose[:3, 3] = position
+    return pose
+
+
+def cube(track_id: int, x: float, y: float) -> SeenObject:
+    return SeenObject(track_id, "cube_75mm", np.array([x, y, 0.0375]), UPRIGHT)
+
+
+def decide(assist: Autonomy, position, velocity=(0.0, 0.0, 0.0), grasp=0.0, objects=None, holding=False):
+    return assist.decide(hand_at(position), NEUTRAL, np.array(velocity), grasp, objects, holding, not holding, DT)
+
+
+def test_without_objects_there_is_no_assistance():
+    for objects in (None, []):
+        decision = decide(autonomy(), (0.5, 0.0, 0.3), velocity=(0.1, 0.0, 0.0), objects=objects)
+        assert decision.position_m is None and decision.alpha == 1.0 and decision.chosen_track_id == -1
+        assert decision.hand.state == msgs.assist_status_t.HAND_USER
+
+
+def test_above_a_cube_the_top_grasp_is_offered_and_alpha_follows_the_progress():
+    assist = autonomy(slope=10.0, alpha_min=0.2)
+    decision = decide(assist, (0.6, 0.0, 0.0375 + 0.075), objects=[cube(7, 0.6, 0.0)])  # halfway down the top envelope
+    assert decision.chosen_track_id == 7 and decision.chosen_grasp.startswith("top")
+    assert decision.in_envelope and decision.progress == pytest.approx(0.5)
+    assert decision.alpha == pytest.approx(1.0 / (1.0 + np.exp(-5.0 + np.log(4.0))))
+    assert decision.hand.state == msgs.assist_status_t.HAND_PRESHAPE
+    # D = (1 - alpha) A + alpha U, U = E (a still user): between the hand and the grasp, on the axis
+    np.testing.assert_allclose(decision.position_m, [0.6, 0.0, 0.0375 + decision.alpha * 0.075], atol=1e-9)
+
+
+def test_the_posterior_picks_the_cube_the_hand_heads_for():
+    assist = autonomy()
+    objects = [cube(1, 0.6, -0.15), cube(2, 0.6, 0.15)]
+    decide(assist, (0.45, 0.0, 0.3), objects=objects)  # S
+    decision = decide(assist, (0.5, 0.05, 0.25), velocity=(0.05, 0.05, -0.05), objects=objects)
+    assert decision.goal_track_ids == [1, 2] and decision.goal_probabilities[1] > 0.5
+    assert decision.chosen_track_id == 2
+
+
+def test_a_hand_beyond_the_cube_is_led_to_the_far_side_grasp_not_through_the_cube():
+    decision = decide(autonomy(), (0.69, 0.0, 0.0375), velocity=(-0.05, 0.0, 0.0), objects=[cube(1, 0.6, 0.0)])
+    if decision.position_m is not None:
+        assert decision.position_m[0] >= 0.6 - 1e-9, "never pulled backward into the object"
+
+
+def test_an_unreachable_cube_is_not_assisted_to():
+    decision = decide(autonomy(), (1.6, 0.0, 0.1125), objects=[cube(1, 1.6, 0.0)])  # 1.6 m away: beyond the WAM
+    assert decision.position_m is None and decision.chosen_track_id == 1
+
+
+def test_holding_an_object_offers_no_goals_and_squeezes():
+    decision = decide(autonomy(), (0.6, 0.0, 0.2), grasp=0.3, objects=[cube(1, 0.6, 0.0)], holding=True)
+    assert decision.goal_track_ids == [] and decision.position_m is None
+    assert decision.hand.state == msgs.assist_status_t.HAND_SQUEEZE
+
+
+def test_objects_of_unknown_types_and_fixtures_are_no_goals():
+    objects = [SeenObject(1, "no_such_type", np.array([0.6, 0.0, 0.05]), UPRIGHT),
+               SeenObject(2, "table", np.array([0.6, 0.0, 0.0]), UPRIGHT)]
+    assert decide(autonomy(), (0.6, 0.0, 0.2), objects=objects).goal_track_ids == []
+
+
+def test_pushing_away_for_long_enough_breaks_away_and_resets_the_start():
+    assist = autonomy()
+    objects = [cube(1, 0.6, 0.0)]
+    position = np.array([0.6, 0.0, 0.15])
+    decisions = []
+    for _ in range(40):  # up, away from the top grasp, at 0.1 m/s
+        decisions.append(decide(assist, position, velocity=(0.0, 0.0, 0.1), objects=objects))
+        position = position + np.array([0.0, 0.0, 0.1]) * DT * 0.2  # held back by the assistance: slow
+    broken = [d.breakaway for d in decisions]
+    first = broken.index(True)
+    assert 0.45 <= first * DT <= 0.55, "after the 0.5 s hold"
+    assert all(broken[first:]) and all(d.alpha == 1.0 for d in decisions[first:])
