@@ -21,7 +21,7 @@ from ait.services.perception.cloud import DepthFrame, points_from_depth
 from ait.services.perception.detection import Detection
 from ait.services.perception.plane import Plane, PlaneParams, find_table, standing_on
 from ait.services.perception.recognition import RecognitionParams, recognise, table2world_from_plane
-from ait.services.perception.refine import RefineParams, refine
+from ait.services.perception.refine import RefineParams, best_detection
 from ait.services.perception.segment import Candidate, SegmentParams, candidates
 from ait.services.perception.self_filter import RobotFilter
 from ait.services.perception.templates import Templates, load_templates
@@ -65,8 +65,8 @@ def perceive(frame: DepthFrame, joint_rad: Mapping[str, float], robot: RobotFilt
     table2world = table2world_from_plane(table)
     matches = [recognise(candidate, table2world, templates, params.recognition) for candidate in found]
     times.append(clock())
-    detections = [match and refine(candidate, match, templates, table2world, params.refine)
-                  for candidate, match in zip(found, matches)]
+    detections = [best_detection(candidate, proposed, templates, table2world, params.refine)
+                  for candidate, proposed in zip(found, matches)]
     times.append(clock())
     return FrameResult(table, found, [d for d in detections if d], [c for c, d in zip(found, detections) if not d],
                        {stage: end - start for stage, start, end in zip(STAGES, times, times[1:])})

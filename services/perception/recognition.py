@@ -1,4 +1,4 @@
-"""Each candidate matched against the depth templates: the best-fitting type and a coarse pose.
+"""Each candidate matched against the depth templates: the best-fitting types and coarse poses.
 
 The candidate's points go into the templates' virtual camera above the table (the table frame),
 centred on the candidate's box, and every template of a plausible type is tried at a few shifts of a
@@ -13,6 +13,10 @@ cube's flat top misses most of the dome); the second one larger than the object 
 The interior leaves out the footprint's edge, where the camera often returns nothing (the depth
 jumps to the table), and the cells whose top is below the plane stage's margin (a bowl's floor),
 which never reach a candidate.
+
+The best few types go on to refinement rather than the best one: where the hand hides part of an
+object, coverage favours a smaller footprint (a cube's hidden corner looks like the ball), while the
+model fitted by ICP still tells them apart.
 """
 
 from dataclasses import dataclass
@@ -30,8 +34,9 @@ class RecognitionParams:
     height_window_m: float = 0.015  # a candidate's top against a template's: noise and the hand's shadow
     tolerance_m: float = 0.01  # a point on a surface: depth noise and quantisation (6 mm at 1.5 m)
     search_cells: int = 2  # shifts tried about the candidate's centre, each way, in cells
-    min_score: float = 0.5  # below: no known type fits, the candidate is unknown
+    min_score: float = 0.2  # below: not worth refining (the hand may hide most of an object's top)
     visible_above_m: float = 0.012  # the plane stage's margin: no lower point reaches a candidate
+    hypotheses: int = 3  # types handed on to refinement, which picks the one the model fits best
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,11 +61,12 @@ def table2world_from_plane(table: Plane) -> np.ndarray:
 
 
 def recognise(candidate: Candidate, table2world: np.ndarray, templates: Templates,
-              params: RecognitionParams = RecognitionParams()) -> Match | None:
-    """The best template for the candidate, or None when none scores ``min_score``."""
+              params: RecognitionParams = RecognitionParams()) -> list[Match]:
+    """The best template of each type that scores ``min_score``, best first, ``hypotheses`` at the
+    most; none when no known type fits."""
     near = np.flatnonzero(np.abs(templates.top_m - candidate.height_m) <= params.height_window_m)
     if near.size == 0:
-        return None
+        return []
     local = (candidate.points_m - table2world[:3, 3]) @ table2world[:3, :3]
     centre = ((candidate.centre_m - table2world[:3, 3]) @ table2world[:3, :3])[:2]
     size, s, tol = templates.grid_cells, params.search_cells, params.tolerance_m
@@ -72,7 +78,7 @@ def recognise(candidate: Candidate, table2world: np.ndarray, templates: Template
     upper_lo, upper_hi = templates.upper_lo_m[near] - tol, templates.upper_hi_m[near] + tol
     lower_lo, lower_hi = templates.lower_lo_m[near] - tol, templates.lower_hi_m[near] + tol
     interior = templates.upper_lo_m[near] > params.visible_above_m
-    best = (-1.0, 0, 0, 0)
+    best, shift = np.full(near.size, -1.0), np.zeros((near.size, 2))
     for a in range(-s, s + 1):
         for b in range(-s, s + 1):
             i, j = cells[:, 0] - a, cells[:, 1] - b
@@ -82,11 +88,10 @@ def recognise(candidate: Candidate, table2world: np.ndarray, templates: Template
                           | (lower_lo[:, i, j] <= h) & (h <= lower_hi[:, i, j]))
             covered = (interior & seen[s + a:s + a + size, s + b:s + b + size]).sum(axis=(1, 2))
             scores = on_surface.sum(axis=1) / len(local) * covered / interior.sum(axis=(1, 2))
-            k = int(np.argmax(scores))
-            if scores[k] > best[0]:
-                best = (float(scores[k]), near[k], a, b)
-    score, k, a, b = best
-    if score < params.min_score:
-        return None
-    return Match(int(templates.type_index[k]), float(templates.yaw_rad[k]),
-                 centre + np.array([a, b]) * templates.cell_m, score)
+            better = scores > best
+            best[better], shift[better] = scores[better], (a, b)
+    order = np.argsort(-best, kind="stable")
+    each_type = np.sort(np.unique(templates.type_index[near[order]], return_index=True)[1])  # its best template
+    return [Match(int(templates.type_index[near[k]]), float(templates.yaw_rad[near[k]]),
+                  centre + shift[k] * templates.cell_m, float(best[k]))
+            for k in order[each_type[:params.hypotheses]] if best[k] >= params.min_score]

@@ -5,7 +5,8 @@ template's coarse pose. The points only cover the sides that face the camera, so
 source: each finds its nearest model point, while hidden model surfaces stay unmatched. ICP moves in
 all six degrees of freedom; the result is then put back in the resting pose (upright on the table,
 ``rest_height`` above it), keeping its place on the table and its yaw, since the objects stand.
-The fit score is the fraction of the candidate's points within ``inlier_m`` of the model so posed.
+The fit score is the fraction of the candidate's points within ``inlier_m`` of the model so posed;
+of several types proposed by recognition the best fit wins, the template's score breaking a tie.
 """
 
 import math
@@ -27,9 +28,19 @@ REGISTRATION = o3d.pipelines.registration
 class RefineParams:
     max_correspondence_m: float = 0.015  # the coarse pose is within a cell and half a yaw step
     iterations: int = 20
-    inlier_m: float = 0.008  # a point on the model: depth noise and quantisation at 1.5 m
-    min_fit: float = 0.8  # below: the model does not explain the candidate, which is unknown (known
-    # types fit 0.95 and better in the rig's frames)
+    inlier_m: float = 0.006  # a point on the model: depth noise and quantisation (6 mm steps) at 1.5 m
+    min_fit: float = 0.85  # below: unknown. In the rig's frames the right type fits 0.93 and better,
+    # a wrong one of the same height 0.8 at most (the ball's model on a cube the hand half hides)
+
+
+def best_detection(candidate: Candidate, matches: list[Match], templates: Templates, table2world: np.ndarray,
+                   params: RefineParams = RefineParams()) -> Detection | None:
+    """The detection of the best-fitting of the proposed types, or None when none fits ``min_fit``."""
+    fitted = [(detection, match) for match in matches
+              if (detection := refine(candidate, match, templates, table2world, params))]
+    if not fitted:
+        return None
+    return max(fitted, key=lambda pair: (pair[0].score, pair[1].score))[0]
 
 
 def refine(candidate: Candidate, match: Match, templates: Templates, table2world: np.ndarray,

@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 from ait.model_library import Box, load_object
 from ait.services.perception.plane import Plane
 from ait.services.perception.recognition import recognise, table2world_from_plane
-from ait.services.perception.refine import refine, resting_pose
+from ait.services.perception.refine import best_detection, refine, resting_pose
 from ait.services.perception.segment import candidates
 from ait.services.perception.templates import load_templates, primitive_surface, surface_points
 
@@ -59,7 +59,7 @@ def test_a_cube_seen_from_the_camera_is_found_at_its_pose(templates):
     points = seen_points(*surface_points(model, 0.005), 0.025, (0.5, -0.2), 20.0, np.random.default_rng(1))
     [candidate] = candidates(points, FLAT)
     table2world = table2world_from_plane(FLAT)
-    match = recognise(candidate, table2world, templates)
+    match = recognise(candidate, table2world, templates)[0]
     assert templates.types[match.type_index] == "cube_50mm"
     assert math.degrees(match.yaw_rad) == pytest.approx(20, abs=5)
     assert match.xy_m == pytest.approx([0.5, -0.2], abs=0.005)
@@ -75,5 +75,5 @@ def test_a_shape_no_type_has_is_unknown(templates):
     points = seen_points(*primitive_surface(slab, 0.005), 0.025, (0.5, -0.2), 0.0, np.random.default_rng(2))
     [candidate] = candidates(points, FLAT)
     table2world = table2world_from_plane(FLAT)
-    match = recognise(candidate, table2world, templates)
-    assert match is None or refine(candidate, match, templates, table2world) is None, "as high as a 5 cm cube, but long"
+    proposed = recognise(candidate, table2world, templates)
+    assert best_detection(candidate, proposed, templates, table2world) is None, "as high as a 5 cm cube, but long"
