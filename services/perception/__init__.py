@@ -1,6 +1,9 @@
 """Perception: CAMERA_RGBD (and the robot's joint states) to object candidates on the table.
 
-So far the stages as pure functions (arrays and small dataclasses in and out, no bus): ``cloud``
-(the message's fields to world points), ``plane`` (the table), ``self_filter`` (the robot's own
-points), ``segment`` (object candidates) and ``pipeline`` (the stages for one frame, timed).
+The stages are pure functions (arrays and small dataclasses in and out, no bus): ``cloud`` (the
+message's fields to world points), ``plane`` (the table), ``self_filter`` (the robot's own points),
+``segment`` (object candidates), ``templates``, ``recognition`` and ``refine`` (type and pose) and
+``pipeline`` (the stages for one frame, timed); ``tracking`` follows the detections across frames
+and ``occlusion`` says where a frame could have shown a tracked object. ``service`` is the
+``perception`` service that joins them on the bus.
 """

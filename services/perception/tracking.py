@@ -35,8 +35,8 @@ OUT_OF_GATE = 1e9  # the cost of a pair outside the gate: assigned only when not
 class TrackerParams:
     gate_m: float = param(0.05, "a detection this close to where a track is predicted can be its object "
                                 "(objects of one size stand at least 10 cm apart)")
-    reacquire_m: float = param(0.3, "a detection left unmatched this close to where a confirmed, unmatched "
-                                    "track was last seen takes that track's id (an object moved while unseen)")
+    reacquire_m: float = param(0.3, "a detection left unmatched this close to where a confirmed, unmatched track "
+                                    "of its type was last seen takes that track's id (an object moved while unseen)")
     confirm_hits: int = param(3, "matches before a new track is confirmed and reported")
     drop_after_s: float = param(1.0, "a track missed for this long where the camera would have seen it is dropped")
     position_sigma_m: float = param(0.005, "standard deviation of a detection's position")
