@@ -14,6 +14,7 @@ REGISTRY: dict[str, str] = {
     "monitor": "ait.services.monitor:Monitor",
     "perception": "ait.services.perception.service:Perception",
     "servo": "ait.services.servo:Servo",
+    "sim_objects": "ait.services.sim_objects:SimObjects",
     "subject": "ait.services.subject:Subject",
     "teleop": "ait.services.teleop:Teleop",
 }

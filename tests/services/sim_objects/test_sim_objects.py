@@ -1,0 +1,58 @@
+"""The simulation-only OBJECTS stand-in beside the emulator (lockstep, real PyBullet)."""
+
+import numpy as np
+import pytest
+
+from ait import msgs
+from ait.runtime import Lockstep, ParamError
+from ait.services.emulator import Emulator
+from ait.services.emulator.service import EmulatorParams
+from ait.services.sim_objects import SimObjects
+from ait.services.sim_objects.service import SimObjectsParams
+
+
+def run(params: SimObjectsParams, seconds: float = 2.0, seed: int = 1):
+    objects, truths = [], []
+    with Lockstep(seed=seed) as sim:
+        sim.add(Emulator, EmulatorParams(scene="multi_object"))
+        sim.add(SimObjects, params)
+        sim.tap("OBJECTS", lambda channel, data, now: objects.append((now, msgs.objects_t.decode(data))))
+        sim.tap("SIM_TRUTH", lambda channel, data, now: truths.append(msgs.sim_truth_t.decode(data)))
+        sim.start()
+        sim.run_for(seconds)
+    return objects, truths
+
+
+def test_the_blocks_are_reported_at_the_rate_with_noise_latency_and_stable_ids():
+    objects, truths = run(SimObjectsParams(rate_hz=10.0, latency_s=0.1, position_noise_m=0.005,
+                                           detection_probability=1.0))
+    assert len(objects) == pytest.approx(20, abs=2)
+    truth = {o.name: o for o in truths[-1].objects}
+    for now, msg in objects[-10:]:
+        assert now - msg.frame_utime == pytest.approx(100_000, abs=40_000), "the scene of 0.1 s ago"
+        assert sorted((o.track_id, o.type) for o in msg.objects) == [(0, "cube_75mm_yellow"), (1, "cube_75mm")], \
+            "the platform-less scene's two blocks; the table is a fixture"
+    errors = [np.subtract(o.position, truth["block_yellow" if o.track_id == 0 else "block_wood"].position)
+              for _, msg in objects for o in msg.objects]
+    assert np.std(errors) == pytest.approx(0.005, rel=0.3)
+
+
+def test_missed_objects_are_kept_with_their_last_seen_time_then_dropped():
+    objects, _ = run(SimObjectsParams(detection_probability=0.0))
+    assert all(msg.num_objects == 0 for _, msg in objects), "never detected, never reported"
+    objects, _ = run(SimObjectsParams(detection_probability=0.5, keep_s=0.05), seconds=3.0)
+    counts = [msg.num_objects for _, msg in objects]
+    assert 0 in counts and 2 in counts
+    assert all(now - o.last_seen_utime <= 100_000 + 50_000 + 1 for now, msg in objects for o in msg.objects)
+
+
+def test_the_same_seed_gives_the_same_reports():
+    first, second = run(SimObjectsParams(), 1.0), run(SimObjectsParams(), 1.0)
+    assert [m.encode() for _, m in first[0]] == [m.encode() for _, m in second[0]]
+
+
+def test_a_probability_outside_0_to_1_is_refused():
+    with Lockstep() as sim:
+        sim.add(SimObjects, SimObjectsParams(detection_probability=1.5))
+        with pytest.raises(ParamError, match="detection_probability must be in"):
+            sim.start()
