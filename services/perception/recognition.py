@@ -19,6 +19,7 @@ object, coverage favours a smaller footprint (a cube's hidden corner looks like 
 model fitted by ICP still tells them apart.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,6 +38,7 @@ class RecognitionParams:
     min_score: float = 0.2  # below: not worth refining (the hand may hide most of an object's top)
     visible_above_m: float = 0.012  # the plane stage's margin: no lower point reaches a candidate
     hypotheses: int = 3  # types handed on to refinement, which picks the one the model fits best
+    max_points: int = 300  # scored, evenly taken: a fraction needs no more; a large fixture has thousands
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,7 +69,8 @@ def recognise(candidate: Candidate, table2world: np.ndarray, templates: Template
     near = np.flatnonzero(np.abs(templates.top_m - candidate.height_m) <= params.height_window_m)
     if near.size == 0:
         return []
-    local = (candidate.points_m - table2world[:3, 3]) @ table2world[:3, :3]
+    points_m = candidate.points_m[::math.ceil(len(candidate.points_m) / params.max_points)]
+    local = (points_m - table2world[:3, 3]) @ table2world[:3, :3]
     centre = ((candidate.centre_m - table2world[:3, 3]) @ table2world[:3, :3])[:2]
     size, s, tol = templates.grid_cells, params.search_cells, params.tolerance_m
     cells = np.round((local[:, :2] - centre) / templates.cell_m).astype(int) + size // 2
