@@ -129,13 +129,30 @@ services:
 
   teleop:
     <<: *service
-    # scripted USER_COMMAND instead of a BCI: run it or subject + decoder, not both
-    # (`ait rig up --except teleop`, or `--except decoder` until the subject lands)
+    # scripted USER_COMMAND instead of the BCI (--set device=keyboard or gamepad for an operator):
+    #   docker compose --profile teleop up --scale subject=0 --scale decoder=0
+    #   ait rig up --profile teleop --except subject,decoder
+    profiles: [teleop]
     command: ["ait", "run", "teleop", "--set", "script_path=teleop/reach_and_grasp.yaml"]
     volumes:
       - ./teleop:/rig/teleop:ro
     healthcheck:
       test: ["CMD", "ait", "health", "teleop", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 5s
+      retries: 3
+
+  sim_objects:
+    <<: *service
+    # SIMULATION ONLY: OBJECTS from the emulator's ground truth, for fast batch runs without the
+    # camera and perception:
+    #   docker compose --profile sim up --scale camera=0 --scale perception=0
+    #   ait rig up --profile sim --except camera,perception
+    profiles: [sim]
+    command: ["ait", "run", "sim_objects"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "sim_objects", "--timeout-s", "3"]
       interval: 10s
       timeout: 5s
       start_period: 5s

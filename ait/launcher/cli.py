@@ -21,6 +21,8 @@ def add_parser(subparsers) -> None:
     up.add_argument("--only", type=_names, default=(), metavar="A,B", help="start only these services")
     up.add_argument("--except", dest="excluded", type=_names, default=(), metavar="A,B",
                     help="start all services but these")
+    up.add_argument("--profile", dest="profiles", action="append", default=[], metavar="NAME",
+                    help="also start the services of this compose profile (repeatable), as docker compose --profile")
     up.add_argument("--grace-s", type=float, default=5.0,
                     help="s each service has to stop after SIGTERM before it is killed (default 5)")
     up.set_defaults(func=up_command)
@@ -34,7 +36,7 @@ def add_parser(subparsers) -> None:
 def up_command(args) -> int:
     try:
         compose = load_compose(args.file or default_compose_file())
-        specs = compose.select(args.only, args.excluded)
+        specs = compose.select(args.only, args.excluded, args.profiles)
     except ComposeError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

@@ -51,6 +51,7 @@ class ServiceSpec:
     environment: dict[str, str]
     restart: Restart
     depends_on: tuple[str, ...]
+    profiles: tuple[str, ...] = ()  # started only with one of these profiles active (none: always)
 
 
 @dataclass(frozen=True)
@@ -63,14 +64,16 @@ class Compose:
         """The folder relative paths are taken from, as compose takes them."""
         return self.path.parent
 
-    def select(self, only=(), excluded=()) -> list[ServiceSpec]:
-        """The services to start, in start order: ``only`` these (all when empty), minus ``excluded``."""
+    def select(self, only=(), excluded=(), profiles=()) -> list[ServiceSpec]:
+        """The services to start, in start order: ``only`` these (all when empty), minus ``excluded``.
+        As with compose, a service with profiles starts when one of them is active or it is named in ``only``."""
         unknown = sorted((set(only) | set(excluded)) - set(self.services))
         if unknown:
             raise ComposeError(f"{self.path}: no service named {', '.join(unknown)}; "
                                f"services: {', '.join(self.services)}")
         selected = [spec for name, spec in self.services.items()
-                    if (not only or name in only) and name not in excluded]
+                    if (name in only or not only and (not spec.profiles or set(spec.profiles) & set(profiles)))
+                    and name not in excluded]
         if not selected:
             raise ComposeError(f"{self.path}: no service left to start")
         return selected
@@ -101,7 +104,14 @@ def _service(name: str, fields, path: Path) -> ServiceSpec:
         environment=_environment(fields.get("environment", {}), f"{where}.environment"),
         restart=_restart(fields.get("restart", "no"), f"{where}.restart"),
         depends_on=_depends_on(fields.get("depends_on", ()), f"{where}.depends_on"),
+        profiles=_profiles(fields.get("profiles", ()), f"{where}.profiles"),
     )
+
+
+def _profiles(profiles, where: str) -> tuple[str, ...]:
+    if not isinstance(profiles, (list, tuple)) or not all(isinstance(p, str) and p for p in profiles):
+        raise ComposeError(f"{where}: expected a list of profile names")
+    return tuple(profiles)
 
 
 def _command(command, where: str) -> tuple[str, ...]:

@@ -156,3 +156,17 @@ def test_selecting_services(compose_file):
         compose.select(only=("d",))
     with pytest.raises(ComposeError, match="no service left to start"):
         compose.select(only=("a",), excluded=("a",))
+
+
+def test_a_service_with_profiles_starts_with_one_of_them_or_when_named(compose_file):
+    compose = load_compose(compose_file(
+        "services: {a: {command: [ait]}, t: {command: [ait], profiles: [teleop]}, s: {command: [ait], profiles: [sim]}}"))
+    assert [s.name for s in compose.select()] == ["a"]
+    assert [s.name for s in compose.select(profiles=("teleop",))] == ["a", "t"]
+    assert [s.name for s in compose.select(profiles=("teleop", "sim"), excluded=("a",))] == ["t", "s"]
+    assert [s.name for s in compose.select(only=("s",))] == ["s"], "named, it starts without its profile"
+
+
+def test_profiles_must_be_a_list_of_names(compose_file):
+    with pytest.raises(ComposeError, match=re.escape("services.a.profiles: expected a list of profile names")):
+        one_service(compose_file, "command: [ait]\nprofiles: teleop")
