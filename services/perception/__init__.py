@@ -1,9 +1,11 @@
 """Perception: CAMERA_RGBD (and the robot's joint states) to the objects on the table, recognised.
 
-The stages as pure functions (arrays and small dataclasses in and out, no bus): ``cloud`` (the
+The stages are pure functions (arrays and small dataclasses in and out, no bus): ``cloud`` (the
 message's fields to world points), ``plane`` (the table), ``self_filter`` (the robot's own points),
 ``segment`` (object candidates), ``templates`` (depth templates of the model library, cached on
-disk), ``recognition`` (candidates matched to templates: type and coarse pose), ``refine`` (ICP
-against the model: pose and fit score, ``detection.Detection``) and ``pipeline`` (the stages for
-one frame, timed).
+disk), ``recognition`` (candidates matched to templates: types and coarse poses), ``refine`` (ICP
+against the model: pose and fit score, a ``detection.Detection``) and ``pipeline`` (the stages for
+one frame, timed); ``tracking`` follows the detections across frames and ``occlusion`` says where a
+frame could have shown a tracked object. ``service`` is the ``perception`` service that joins them
+on the bus.
 """
