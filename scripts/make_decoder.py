@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Calibrates a decoder on a simulated subject and writes it for the decoder service.
+"""Calibrates a decoder on a simulated subject's cursor model and writes it for the decoder service.
 
-Runs the two-step calibration (``ait.bci.calibration.simulate_calibration``) for a subject profile
-and a session seed, then writes the step-2 OLE decoder to OUT and its held-out report beside it
-(OUT with the suffix ``.report.yaml``): per-axis r and R^2 of both steps. Run the decoder with
+The quick path (about a second): the two-step calibration against a cursor
+(``ait.bci.calibration.simulate_calibration``), with the subject profile's implant but without the
+rig; ``scripts/rig`` and the tests use it. ``ait calibrate`` runs the same two steps on the rig in
+lockstep (emulator, servo, the subject and decoder services; a few minutes) and writes the same
+files. Both write the step-2 OLE decoder to OUT and its held-out report beside it (OUT with the
+suffix ``.report.yaml``): per-axis r and R^2 of both steps. Run the decoder with
 ``ait run decoder --set decoder_path=OUT --set expected_channels=N`` (N: the profile's channels).
 
 Usage: python scripts/make_decoder.py OUT [--profile subject_1] [--seed 0]
@@ -15,19 +18,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ait.bci.calibration import Report, simulate_calibration
+from ait.bci.calibration import simulate_calibration
 from ait.bci.population import PROFILES
-
-AXES = ("vx", "vy", "vz", "grasp")
-
-
-def report_path(decoder_path: Path) -> Path:
-    return decoder_path.with_suffix(".report.yaml")
-
-
-def summary(report: Report) -> dict:
-    return {"correlation": dict(zip(AXES, np.round(report.correlation, 3).tolist())),
-            "r_squared": dict(zip(AXES, np.round(report.r_squared, 3).tolist()))}
+from ait.services.calibration.cli import report_path
+from ait.services.calibration.rig import summary
 
 
 def main() -> None:

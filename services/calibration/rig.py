@@ -1,0 +1,134 @@
+"""The two-step calibration on the simulated rig: every block a lockstep run of the real services.
+
+Each block runs the emulator, the servo, the subject (on the session being calibrated) and the
+calibration experimenter (:mod:`.service`); step 2 adds the decoder service, loading the step-1
+decoder from its file as it would on the rig. Between blocks the arm starts again from the neutral
+pose, as after a pause in a session. The fits and scores are :mod:`ait.bci.calibration`'s: step 1 on
+the observation block, step 2 on the assisted blocks pooled, both against the ideal velocities, and
+both decoders scored on the same counts of a held-out block.
+
+Seeds: ``seed`` is the recording day (the subject's ``session_seed``) and, through a seed sequence,
+each block's lockstep seed (targets, motor noise, counts), so one seed gives the same decoder bit
+for bit.
+"""
+
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from ait.bci.calibration import ASSISTANCE_SCHEDULE, Report, _decoded, _smoothed_hz, fit_step, report
+from ait.bci.ole import OleDecoder
+from ait.bci.population import SubjectProfile
+from ait.runtime import Lockstep
+from ait.services.calibration.service import Calibration, CalibrationParams
+from ait.services.decoder import Decoder
+from ait.services.decoder.service import DecoderParams
+from ait.services.emulator import Emulator
+from ait.services.emulator.service import EmulatorParams
+from ait.services.servo import Servo
+from ait.services.servo.params import ServoParams
+from ait.services.subject import Subject
+from ait.services.subject.service import SubjectParams
+
+AXES = ("vx", "vy", "vz", "grasp")
+
+
+@dataclass(frozen=True)
+class Session:
+    """How many targets each block has and how the assistance comes down."""
+
+    step1_targets: int = 16  # out trials of the observation block (each with one back)
+    step2_targets: int = 8  # out trials per assisted block
+    held_out_targets: int = 12
+    schedule: tuple[float, ...] = ASSISTANCE_SCHEDULE
+    # step 1: a watcher follows the motion it sees, a visual delay late, so each bin's rates are
+    # fitted to the ideal velocity this long before it (fitting them unshifted halves r on vz)
+    observation_lag_s: float = 0.2
+    block: CalibrationParams = CalibrationParams()  # the rest of each block's parameters
+
+
+@dataclass(frozen=True)
+class Block:
+    mode: str
+    attenuation: float
+    bins: int
+    seconds: float  # virtual
+    trials: int
+    arrived: int
+    timed_out: int
+
+
+@dataclass(frozen=True, eq=False)
+class RigCalibration:
+    step1: Report
+    step2: Report
+    step1_decoder: OleDecoder
+    step2_decoder: OleDecoder
+    blocks: list[Block]
+
+
+def calibrate_on_rig(profile: SubjectProfile, seed: int, step1_path: Path, session: Session = Session()) -> RigCalibration:
+    """Both steps and the held-out block; the step-1 decoder is written to ``step1_path`` for step 2's
+    decoder service to load."""
+    block_seeds = iter(np.random.SeedSequence(seed).generate_state(2 + len(session.schedule)).tolist())
+    blocks: list[Block] = []
+
+    def run(mode: str, n_targets: int, attenuation: float = 0.0, decoder_path: Path | None = None):
+        params = replace(session.block, mode=mode, n_targets=n_targets, attenuation=attenuation)
+        counts, ideal, block = run_block(profile, seed, next(block_seeds), params, decoder_path)
+        blocks.append(block)
+        return counts, ideal
+
+    step1 = fit_blocks(profile, [run("watch", session.step1_targets)], session.observation_lag_s)
+    step1.save(step1_path)
+    step2 = fit_blocks(profile, [run("assist", session.step2_targets, attenuation, step1_path)
+                                 for attenuation in session.schedule])
+    counts, ideal = run("held_out", session.held_out_targets)
+    return RigCalibration(report(_decoded(step1, counts), ideal), report(_decoded(step2, counts), ideal),
+                          step1, step2, blocks)
+
+
+def run_block(profile: SubjectProfile, session_seed: int, lockstep_seed: int, params: CalibrationParams,
+              decoder_path: Path | None = None, record: Path | None = None) -> tuple[np.ndarray, np.ndarray, Block]:
+    """One block in lockstep until its last trial is done: (T, N) counts, (T, 4) ideal velocities;
+    ``record``: an .lcmlog of everything on the bus."""
+    p = params
+    longest_s = 1.0 + 2 * p.n_targets * (p.trial_timeout_s + p.close_s + p.dwell_s)
+    with Lockstep(seed=lockstep_seed, record=record) as sim:
+        sim.add(Emulator, EmulatorParams(start_pose="neutral"))
+        sim.add(Servo, ServoParams())
+        sim.add(Subject, SubjectParams(profile=profile.name, session_seed=session_seed))
+        if decoder_path is not None:
+            sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path), expected_channels=profile.n_channels))
+        calibration: Calibration = sim.add(Calibration, params)
+        start = sim.now
+        sim.run_for(longest_s, stop_when=lambda: calibration.done)
+        seconds = (sim.now - start) / 1e6
+    counts, ideal = calibration.recorded()
+    metrics = calibration.ctx.metrics
+    return counts, ideal, Block(p.mode, p.attenuation, len(counts), seconds, int(metrics["trials"]),
+                                int(metrics["arrived"]), int(metrics["timed_out"]))
+
+
+def summary(result: Report) -> dict:
+    """A report as plain numbers per axis, for YAML."""
+    return {"correlation": dict(zip(AXES, np.round(result.correlation, 3).tolist())),
+            "r_squared": dict(zip(AXES, np.round(result.r_squared, 3).tolist()))}
+
+
+def report_document(profile: SubjectProfile, seed: int, result: RigCalibration) -> dict:
+    """What is written beside the decoder: both steps' held-out scores and what each block did."""
+    return {"profile": profile.name, "seed": seed, "kind": result.step2_decoder.kind, "channels": profile.n_channels,
+            "step1": summary(result.step1), "step2": summary(result.step2),
+            "blocks": [asdict(block) for block in result.blocks]}
+
+
+def fit_blocks(profile: SubjectProfile, blocks: list[tuple[np.ndarray, np.ndarray]], lag_s: float = 0.0) -> OleDecoder:
+    """The OLE fitted to blocks of (counts, ideal velocities), each smoothed on its own, the rates
+    of each bin against the ideal velocity ``lag_s`` earlier."""
+    bin_s, window_s = profile.bin_s, profile.smoothing_window_s
+    lag = round(lag_s / bin_s)
+    rates_hz = np.concatenate([_smoothed_hz(counts, bin_s, window_s)[lag:] for counts, _ in blocks])
+    ideal = np.concatenate([ideal[:len(ideal) - lag] for _, ideal in blocks])
+    return fit_step(rates_hz, ideal, bin_s=bin_s, window_s=window_s)
