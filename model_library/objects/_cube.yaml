@@ -11,14 +11,18 @@ symmetry: {yaw_period_rad: 1.5707963, any_face_up: true}
 grasps:
   - &top
     name: top
-    position_m: [0.0, 0.0, 0.0]
+    # the grasp frame 3 cm above the centre, the palm 7.5 cm: the middle of the heights (0 to 4 cm,
+    # preshape up to 1 rad) at which the emulated hand held a 5 cm cube through a 15 cm lift from
+    # every side, 4 mm off centre (tests/services/emulator/test_grasp.py holds it so)
+    position_m: [0.0, 0.0, 0.03]
     orientation: [1.0, 0.0, 0.0, 0.0]  # palm down, fingers closing along y
     approach: [0.0, 0.0, -1.0]
     yaw_copies: 4
     launch_distance_m: 0.15
-    cone: {half_angle_rad: 0.5, radius_m: 0.03}
+    cone: {half_angle_rad: 0.5, radius_m: 0.05}  # a hand 5 cm off the grasp is still caught
   - <<: *top
     name: side
+    position_m: [0.0, 0.0, 0.0]
     orientation: [0.5, 0.5, 0.5, 0.5]  # palm facing +x, F1 and F2 closing along y, F3 on top
     approach: [1.0, 0.0, 0.0]
 compliance:

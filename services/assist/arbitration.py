@@ -5,9 +5,10 @@ that alpha reaches alpha_min exactly at full confidence (o = ln((1 - alpha_min) 
 the slope a so that the user has (nearly) full control at the launch point; alpha is then kept in
 [alpha_min, 1]. Positions blend linearly, orientations by slerp.
 
-Break-away: when the user's command points away from the assistance (cosine below a threshold)
-for long enough, the user gets full control; they give it back only after agreeing again for a
-while (hysteresis, so control does not chatter between the two).
+Break-away: when the user's command pushes against the assistance (its component against the
+assistance's direction above a speed) for long enough, the user gets full control; they give it
+back only after agreeing again for a while (hysteresis, so control does not chatter between the
+two). The command is low-passed first: the decoder's noise is not a user's intent.
 """
 
 import math
@@ -49,32 +50,38 @@ def blend(automated_m: np.ndarray, automated_xyzw: np.ndarray, user_m: np.ndarra
 
 @dataclass(frozen=True)
 class BreakAwayParams:
-    disagree_cos: float = -0.2  # the user's velocity this far from the assistance's direction disagrees
-    agree_cos: float = 0.5  # and this close agrees again
-    min_speed_m_s: float = 0.02  # slower commands neither disagree nor agree
+    oppose_m_s: float = 0.08  # the user's velocity against the assistance's direction, this fast, disagrees
+    agree_cos: float = 0.5  # the user's velocity this close to the assistance's direction agrees again
+    min_speed_m_s: float = 0.02  # slower commands agree with nothing
+    time_constant_s: float = 0.3  # the user's velocity is low-passed: the decoder's noise is no intent
     hold_s: float = 0.5  # disagreement this long breaks away
     rejoin_s: float = 1.0  # agreement this long gives control back
 
 
 class BreakAway:
-    """Whether the user has broken away from the assistance, with hysteresis in angle and time."""
+    """Whether the user has broken away from the assistance, with hysteresis in direction and time,
+    judged on the low-passed user velocity."""
 
     def __init__(self, params: BreakAwayParams = BreakAwayParams()):
         self.params = params
         self.broken = False
+        self.velocity = np.zeros(3)  # the user's, low-passed
         self._for_s = 0.0  # how long the command has pointed toward the other state
 
     def update(self, user_velocity: np.ndarray, assist_direction: np.ndarray, dt: float) -> bool:
         p = self.params
-        speed, reach = np.linalg.norm(user_velocity), np.linalg.norm(assist_direction)
-        if speed < p.min_speed_m_s or reach == 0.0:
+        decay = math.exp(-dt / p.time_constant_s)
+        self.velocity = decay * self.velocity + (1.0 - decay) * np.asarray(user_velocity, dtype=float)
+        reach = np.linalg.norm(assist_direction)
+        if reach == 0.0:
             return self.broken
-        cos = float(np.dot(user_velocity, assist_direction) / (speed * reach))
-        leaving = cos > p.agree_cos if self.broken else cos < p.disagree_cos
+        along = float(np.dot(self.velocity, assist_direction)) / reach
+        speed = float(np.linalg.norm(self.velocity))
+        leaving = (speed >= p.min_speed_m_s and along > p.agree_cos * speed) if self.broken else -along > p.oppose_m_s
         self._for_s = self._for_s + dt if leaving else 0.0
         if self._for_s >= (p.rejoin_s if self.broken else p.hold_s) - 1e-9:  # sums of dt round down
             self.broken, self._for_s = not self.broken, 0.0
         return self.broken
 
     def reset(self) -> None:
-        self.broken, self._for_s = False, 0.0
+        self.broken, self.velocity, self._for_s = False, np.zeros(3), 0.0

@@ -40,7 +40,7 @@ class AutonomyParams:
     cost_per_m: float = 10.0  # beta of the Euclidean trajectory cost
     gains: CostGains = CostGains()
     cost_threshold: float = 2.0  # grasps costlier than this are not offered
-    slope: float = 10.0  # a of the arbitration sigmoid
+    slope: float = 6.0  # a of the arbitration sigmoid: alpha 0.5 at t = 0.23, 0.83 at t = 0.5
     alpha_min: float = 0.2  # the user's least share of control
     user_lookahead_s: float = 0.25  # U = E + v_u x this: the inverse of the servo's pose gain
     replan_m: float = 0.01  # an object moved this far has its grasps' reach checked again
@@ -101,13 +101,15 @@ class Autonomy:
         user_m = hand_m + np.asarray(velocity_m_s) * self.params.user_lookahead_s
         position, orientation = blend(envelope.grasp_m, envelope.orientation_xyzw, user_m, self.wrist_xyzw, alpha)
         inside = in_envelope(envelope, hand_m)
-        hand = self.hand.update(grasp_velocity, grasp if inside and not broken else None, t, holding, hand_open, dt)
+        distance = float(np.linalg.norm(envelope.grasp_m - hand_m))
+        hand = self.hand.update(grasp_velocity, grasp if inside and not broken else None, distance, holding, hand_open,
+                                dt)
         return Decision(position, orientation, hand, ids, probabilities, chosen.track_id, envelope.name, inside, t,
                         alpha, broken)
 
     def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float,
                     ids=(), probabilities=(), chosen: int = -1) -> Decision:
-        hand = self.hand.update(grasp_velocity, None, 1.0, holding, hand_open, dt)
+        hand = self.hand.update(grasp_velocity, None, np.inf, holding, hand_open, dt)
         return Decision(None, self.wrist_xyzw, hand, list(ids), list(probabilities), chosen,
                         breakaway=self.breakaway.broken)
 

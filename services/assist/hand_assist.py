@@ -18,7 +18,7 @@ Status, Target = msgs.assist_status_t, msgs.servo_target_t
 @dataclass(frozen=True)
 class HandAssistParams:
     close_threshold: float = 0.2  # a grasp velocity above this is a close signal
-    close_progress: float = 0.25  # and is let through once the progress t is below this
+    close_distance_m: float = 0.02  # and is let through once the hand is this close to the grasp pose
     release_threshold: float = 0.4  # the filtered open signal (-grasp velocity) that releases
     release_time_constant_s: float = 0.3
     default_squeeze: float = 0.5  # for an object closed on outside any envelope
@@ -48,10 +48,11 @@ class HandAssist:
         self.squeeze = params.default_squeeze
         self.just_released = False  # the hand opened after a release in the last update
 
-    def update(self, grasp_velocity: float, grasp: Grasp | None, progress: float, holding: bool,
+    def update(self, grasp_velocity: float, grasp: Grasp | None, distance_m: float, holding: bool,
                hand_open: bool, dt: float) -> HandAction:
         """``grasp``: the chosen grasp while the hand is in its envelope under assistance, else None;
-        ``holding``: fingers press on something. Returns what the hand should do."""
+        ``distance_m``: from the hand to its grasp pose; ``holding``: fingers press on something.
+        Returns what the hand should do."""
         p = self.params
         decay = math.exp(-dt / p.release_time_constant_s)
         self.open_signal = decay * self.open_signal + (1.0 - decay) * max(-grasp_velocity, 0.0)
@@ -67,7 +68,7 @@ class HandAssist:
             self.state = Status.HAND_SQUEEZE
             return HandAction(self.state, Target.HAND_SQUEEZE, squeeze=self.squeeze)
         closing = grasp_velocity > p.close_threshold
-        if grasp is None or (closing and progress <= p.close_progress):
+        if grasp is None or (closing and distance_m <= p.close_distance_m):
             self.state = Status.HAND_USER
             return HandAction(self.state, Target.HAND_VELOCITY, velocity=grasp_velocity)
         self.squeeze = grasp.squeeze

@@ -35,7 +35,7 @@ class AssistParams:
     grasp_profile: str = param("grasp", "compliance profile inside an envelope and while holding")
     # AIT
     alpha_min: float = param(0.2, "the user's least share of control (per user)")
-    arbitration_slope: float = param(10.0, "a of alpha = 1 / (1 + exp(-a (1 - I) + o))")
+    arbitration_slope: float = param(6.0, "a of alpha = 1 / (1 + exp(-a (1 - I) + o))")
     cost_per_m: float = param(10.0, "beta of the max-entropy trajectory cost, per m")
     grasp_cost_threshold: float = param(2.0, "grasps costlier than this (k_t t / (k_r c_rot)) are not offered")
     assist_speed: float = param(0.15, "m/s, speed cap of the blended motion toward D")
@@ -43,7 +43,7 @@ class AssistParams:
     objects_timeout_s: float = param(1.0, "OBJECTS older than this count as none")
     contact_n: float = param(1.0, "a finger touches the object when its pad presses this hard")
     grip_fingers: int = param(2, "the hand holds an object when this many fingers touch it")
-    close_progress: float = param(0.25, "the user's close is let through once t is below this")
+    close_distance_m: float = param(0.02, "the user's close is let through once the hand is this close to the grasp")
     release_threshold: float = param(0.4, "low-passed open signal that releases a held object")
     release_time_constant_s: float = param(0.3, "time constant of the release signal's low-pass")
     open_rad: float = param(0.3, "rad, after a release the hand is open when every inner link is below this")
@@ -148,7 +148,7 @@ def _autonomy_params(p: AssistParams) -> AutonomyParams:
         cost_per_m=p.cost_per_m, cost_threshold=p.grasp_cost_threshold, slope=p.arbitration_slope,
         alpha_min=p.alpha_min, user_lookahead_s=p.user_lookahead_s,
         breakaway=BreakAwayParams(hold_s=p.breakaway_hold_s, rejoin_s=p.breakaway_rejoin_s),
-        hand=HandAssistParams(close_progress=p.close_progress, release_threshold=p.release_threshold,
+        hand=HandAssistParams(close_distance_m=p.close_distance_m, release_threshold=p.release_threshold,
                               release_time_constant_s=p.release_time_constant_s))
 
 

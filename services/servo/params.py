@@ -22,7 +22,8 @@ class ServoParams:
     elbow_gain_per_m_s: float = param(20.0, "nullspace speed per m^2 of elbow-height deficit (hinge gradient)")
     table_height_m: float = param(0.0, "the table top, world z")
     # limits
-    workspace_lower_m: tuple[float, float, float] = param((0.2, -0.7, 0.05), "grasp-frame box, world, lower corner")
+    workspace_lower_m: tuple[float, float, float] = param(
+        (0.2, -0.7, 0.03), "grasp-frame box, world, lower corner (the palm 7.5 cm above the table at its floor)")
     workspace_upper_m: tuple[float, float, float] = param((0.85, 0.4, 0.8), "grasp-frame box, world, upper corner")
     workspace_decel_m_s2: float = param(1.0, "braking at the box faces: approach speed <= sqrt(2 a d)")
     workspace_return_per_s: float = param(5.0, "speed back into the box per m outside it")

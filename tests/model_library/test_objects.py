@@ -56,12 +56,16 @@ def test_grasps_approach_along_a_unit_palm_normal_with_a_preshape_the_hand_can_t
         assert 0 < grasp.cone.half_angle_rad < math.pi / 2
 
 
+GRASP_FRAME_PAST_PALM_M = 0.045
+
+
 @pytest.mark.parametrize("type_name", GRASPABLE)
 def test_grasps_close_on_the_object_and_launch_from_outside_it(type_name):
     model = load_object(type_name)
     low, high = bounding_box(model)
-    for grasp in model.grasps:
-        assert np.all(low <= grasp.position_m) and np.all(grasp.position_m <= high), grasp.name
+    for grasp in model.grasps:  # the grasp frame is 4.5 cm past the palm: near the object, maybe above it
+        assert np.all(low - GRASP_FRAME_PAST_PALM_M <= grasp.position_m), grasp.name
+        assert np.all(grasp.position_m <= high + GRASP_FRAME_PAST_PALM_M), grasp.name
         assert not (np.all(low <= grasp.launch_point_m) and np.all(grasp.launch_point_m <= high)), grasp.name
 
 

@@ -38,19 +38,25 @@ def test_slerp_takes_the_shorter_way_and_its_ends():
     np.testing.assert_allclose(slerp(identity, identity, 0.7), identity)
 
 
-def test_break_away_after_a_held_disagreement_and_back_after_a_held_agreement():
-    breakaway = BreakAway(BreakAwayParams(hold_s=0.5, rejoin_s=1.0))
+def test_break_away_after_a_held_push_against_the_assistance_and_back_after_a_held_agreement():
+    breakaway = BreakAway(BreakAwayParams(oppose_m_s=0.05, hold_s=0.5, rejoin_s=1.0, time_constant_s=0.1))
     toward, away = np.array([0.1, 0.0, 0.0]), np.array([-0.1, 0.02, 0.0])
     direction = np.array([1.0, 0.0, 0.0])
-    states = [breakaway.update(away, direction, 0.1) for _ in range(5)]
-    assert states == [False] * 4 + [True], "0.5 s of disagreement"
-    assert breakaway.update(np.zeros(3), direction, 0.1), "a still user keeps the state"
-    states = [breakaway.update(toward, direction, 0.1) for _ in range(10)]
-    assert states == [True] * 9 + [False], "1 s of agreement gives control back"
+    states = [breakaway.update(away, direction, 0.1) for _ in range(6)]
+    # the low-passed push passes 0.05 m/s in the first step ((1 - exp(-1)) 0.1), so 5 steps make 0.5 s
+    assert states == [False] * 4 + [True] * 2
+    assert breakaway.update(np.zeros(3), direction, 0.1), "a user who lets go keeps the state"
+    states = [breakaway.update(toward, direction, 0.1) for _ in range(14)]
+    first = states.index(False)
+    assert all(states[:first]) and not any(states[first:])
+    assert first == 9, "the low-passed velocity agrees from the first step: ten of them make the 1 s"
 
 
-def test_a_short_disagreement_does_not_break_away():
-    breakaway = BreakAway(BreakAwayParams(hold_s=0.5))
+def test_noise_and_a_short_push_do_not_break_away():
+    breakaway = BreakAway(BreakAwayParams(oppose_m_s=0.05, hold_s=0.5, time_constant_s=0.3))
     direction = np.array([1.0, 0.0, 0.0])
-    for velocity in [(-0.1, 0.0, 0.0)] * 4 + [(0.1, 0.0, 0.0)] + [(-0.1, 0.0, 0.0)] * 4:
-        assert not breakaway.update(np.array(velocity), direction, 0.1)
+    rng = np.random.default_rng(0)
+    for _ in range(500):  # 15 s of 0.06 m/s white noise on a still user, at 33 Hz
+        assert not breakaway.update(0.06 * rng.standard_normal(3), direction, 0.03)
+    for velocity in [(-0.1, 0.0, 0.0)] * 10 + [(0.1, 0.0, 0.0)] * 10:  # 0.3 s away, then back
+        assert not breakaway.update(np.array(velocity), direction, 0.03)

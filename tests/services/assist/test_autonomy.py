@@ -43,13 +43,14 @@ def test_without_objects_there_is_no_assistance():
 
 def test_above_a_cube_the_top_grasp_is_offered_and_alpha_follows_the_progress():
     assist = autonomy(slope=10.0, alpha_min=0.2)
-    decision = decide(assist, (0.6, 0.0, 0.0375 + 0.075), objects=[cube(7, 0.6, 0.0)])  # halfway down the top envelope
+    top = 0.0375 + 0.03  # the top grasp: 3 cm above the centre
+    decision = decide(assist, (0.6, 0.0, top + 0.075), objects=[cube(7, 0.6, 0.0)])  # halfway down its envelope
     assert decision.chosen_track_id == 7 and decision.chosen_grasp.startswith("top")
     assert decision.in_envelope and decision.progress == pytest.approx(0.5)
     assert decision.alpha == pytest.approx(1.0 / (1.0 + np.exp(-5.0 + np.log(4.0))))
     assert decision.hand.state == msgs.assist_status_t.HAND_PRESHAPE
     # D = (1 - alpha) A + alpha U, U = E (a still user): between the hand and the grasp, on the axis
-    np.testing.assert_allclose(decision.position_m, [0.6, 0.0, 0.0375 + decision.alpha * 0.075], atol=1e-9)
+    np.testing.assert_allclose(decision.position_m, [0.6, 0.0, top + decision.alpha * 0.075], atol=1e-9)
 
 
 def test_the_posterior_picks_the_cube_the_hand_heads_for():
@@ -94,5 +95,6 @@ def test_pushing_away_for_long_enough_breaks_away_and_resets_the_start():
         position = position + np.array([0.0, 0.0, 0.1]) * DT * 0.2  # held back by the assistance: slow
     broken = [d.breakaway for d in decisions]
     first = broken.index(True)
-    assert 0.45 <= first * DT <= 0.55, "after the 0.5 s hold"
+    # the low-passed push (tau 0.3 s) passes 0.05 m/s after 0.3 ln 2 = 0.21 s, then the 0.5 s hold
+    assert 0.68 <= first * DT <= 0.74
     assert all(broken[first:]) and all(d.alpha == 1.0 for d in decisions[first:])

@@ -61,7 +61,7 @@ def test_grasps_are_ranked_by_cost_and_filtered_by_the_threshold():
 def test_envelopes_follow_the_object_pose():
     cube = load_object("cube_50mm")
     envelopes = {e.name: e for e in world_envelopes(cube.grasps, (0.6, 0.1, 0.025), YAW_90)}
-    np.testing.assert_allclose(envelopes["top_0"].grasp_m, [0.6, 0.1, 0.025], atol=1e-12)
-    np.testing.assert_allclose(envelopes["top_0"].launch_m, [0.6, 0.1, 0.175], atol=1e-12)
+    np.testing.assert_allclose(envelopes["top_0"].grasp_m, [0.6, 0.1, 0.055], atol=1e-12)  # 3 cm above the centre
+    np.testing.assert_allclose(envelopes["top_0"].launch_m, [0.6, 0.1, 0.205], atol=1e-12)
     # the side grasp approaches along the object's x, which the yaw turns onto the world's y
     np.testing.assert_allclose(envelopes["side_0"].launch_m, [0.6, -0.05, 0.025], atol=1e-12)

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from ait import msgs
@@ -15,17 +16,17 @@ DT = 0.02
 
 def test_outside_an_envelope_the_user_drives_the_hand():
     hand = HandAssist()
-    action = hand.update(0.6, None, 1.0, holding=False, hand_open=True, dt=DT)
+    action = hand.update(0.6, None, np.inf, holding=False, hand_open=True, dt=DT)
     assert (action.state, action.mode, action.velocity) == (Status.HAND_USER, Target.HAND_VELOCITY, 0.6)
 
 
 def test_entering_the_envelope_preshapes_and_an_early_close_is_suppressed():
-    hand = HandAssist(HandAssistParams(close_progress=0.25))
-    action = hand.update(0.0, GRASP, 0.8, holding=False, hand_open=True, dt=DT)
+    hand = HandAssist(HandAssistParams(close_distance_m=0.02))
+    action = hand.update(0.0, GRASP, 0.1, holding=False, hand_open=True, dt=DT)
     assert (action.state, action.mode, action.preset) == (Status.HAND_PRESHAPE, Target.HAND_PRESET, preset_of(GRASP))
-    action = hand.update(0.8, GRASP, 0.5, holding=False, hand_open=True, dt=DT)
+    action = hand.update(0.8, GRASP, 0.03, holding=False, hand_open=True, dt=DT)
     assert (action.state, action.mode) == (Status.HAND_CLOSE_SUPPRESSED, Target.HAND_PRESET)
-    action = hand.update(0.8, GRASP, 0.2, holding=False, hand_open=True, dt=DT)
+    action = hand.update(0.8, GRASP, 0.015, holding=False, hand_open=True, dt=DT)
     assert (action.state, action.mode, action.velocity) == (Status.HAND_USER, Target.HAND_VELOCITY, 0.8), \
         "near the grasp pose the close goes through"
 
@@ -33,28 +34,28 @@ def test_entering_the_envelope_preshapes_and_an_early_close_is_suppressed():
 def test_holding_squeezes_through_brief_open_swings_and_releases_on_a_held_open():
     params = HandAssistParams(release_threshold=0.4, release_time_constant_s=0.3)
     hand = HandAssist(params)
-    hand.update(0.0, GRASP, 0.8, holding=False, hand_open=True, dt=DT)  # preshape: the grasp's squeeze noted
-    action = hand.update(0.5, GRASP, 0.1, holding=True, hand_open=False, dt=DT)
+    hand.update(0.0, GRASP, 0.1, holding=False, hand_open=True, dt=DT)  # preshape: the grasp's squeeze noted
+    action = hand.update(0.5, GRASP, 0.01, holding=True, hand_open=False, dt=DT)
     assert (action.state, action.mode, action.squeeze) == (Status.HAND_SQUEEZE, Target.HAND_SQUEEZE, GRASP.squeeze)
     for _ in range(5):  # 0.1 s of full open: the filtered signal reaches 1 - exp(-0.1 / 0.3) = 0.28
-        action = hand.update(-1.0, None, 1.0, holding=True, hand_open=False, dt=DT)
+        action = hand.update(-1.0, None, np.inf, holding=True, hand_open=False, dt=DT)
     assert action.state == Status.HAND_SQUEEZE and hand.open_signal == pytest.approx(1 - math.exp(-0.1 / 0.3))
     for _ in range(20):  # decays again
-        hand.update(0.0, None, 1.0, holding=True, hand_open=False, dt=DT)
+        hand.update(0.0, None, np.inf, holding=True, hand_open=False, dt=DT)
     steps = 0
     while action.state != Status.HAND_RELEASE:
-        action = hand.update(-1.0, None, 1.0, holding=True, hand_open=False, dt=DT)
+        action = hand.update(-1.0, None, np.inf, holding=True, hand_open=False, dt=DT)
         steps += 1
     assert action.mode == Target.HAND_VELOCITY and action.velocity == -1.0
     assert 7 <= steps <= 9, "about -0.3 ln(0.6) = 0.15 s of a held open signal"
-    action = hand.update(0.0, None, 1.0, holding=False, hand_open=False, dt=DT)
+    action = hand.update(0.0, None, np.inf, holding=False, hand_open=False, dt=DT)
     assert action.state == Status.HAND_RELEASE, "opens until the hand is open"
-    action = hand.update(0.0, None, 1.0, holding=False, hand_open=True, dt=DT)
+    action = hand.update(0.0, None, np.inf, holding=False, hand_open=True, dt=DT)
     assert action.state == Status.HAND_USER and hand.just_released
 
 
 def test_an_object_lost_from_the_hand_gives_the_hand_back():
     hand = HandAssist()
-    hand.update(0.5, None, 1.0, holding=True, hand_open=False, dt=DT)
-    action = hand.update(0.0, None, 1.0, holding=False, hand_open=False, dt=DT)
+    hand.update(0.5, None, np.inf, holding=True, hand_open=False, dt=DT)
+    action = hand.update(0.0, None, np.inf, holding=False, hand_open=False, dt=DT)
     assert action.state == Status.HAND_USER and not hand.just_released

@@ -9,16 +9,14 @@ from ait import msgs
 from ait.model_library import load_object
 from ait.robot import grasp_pose, load_description
 from ait.services.emulator.service import EmulatorParams
-from tests.fixtures.ik import grasp_ik, palm_down_at
+from tests.fixtures.ik import grasp_ik
 from tests.fixtures.services import JointHold
 from tests.services.emulator.conftest import build_rig
 
 DESCRIPTION = load_description()
 CUBE = np.array([0.5, 0.0, 0.025])
-# fingers preshaped to 1 rad (57 deg up from flat) reach 58 mm past the grasp frame: with the grasp
-# frame 65 mm above the cube's centre, the fingertips hang clear of the table
-PRESHAPE_RAD = 1.0
-ABOVE_CENTRE_M = 0.065
+# the model library's top grasp from the side the assistance takes from the neutral pose
+GRASP = next(g for g in load_object("cube_50mm").grasps if g.name == "top_90")
 LIFT_M = 0.15
 GRAVITY = 9.81
 
@@ -46,11 +44,11 @@ def holding():
     hold = rig.others[0]
     rig.sim.publish("SIM_CONTROL", sim_control(msgs.sim_control_t.OP_SPAWN, "cube", "cube_50mm", CUBE))
     assert rig.last("SIM_EVENT").accepted, rig.last("SIM_EVENT").reason
-    rig.sim.publish("HAND_COMMAND", hand_command(msgs.hand_command_t.MODE_POSITION, PRESHAPE_RAD))
+    rig.sim.publish("HAND_COMMAND", hand_command(msgs.hand_command_t.MODE_POSITION, GRASP.preshape.f1_rad))
     hold.target = DESCRIPTION.arm.neutral_rad
     rig.sim.run_for(1.0)
-    at_cube = grasp_ik(DESCRIPTION, palm_down_at(CUBE + [0, 0, ABOVE_CENTRE_M]), DESCRIPTION.arm.neutral_rad)
-    above = grasp_ik(DESCRIPTION, palm_down_at(CUBE + [0, 0, ABOVE_CENTRE_M + LIFT_M]), at_cube)
+    at_cube = grasp_ik(DESCRIPTION, grasp_at(CUBE), DESCRIPTION.arm.neutral_rad)
+    above = grasp_ik(DESCRIPTION, grasp_at(CUBE + [0, 0, LIFT_M]), at_cube)
     move(rig, hold, DESCRIPTION.arm.neutral_rad, at_cube, seconds=3.0)
     rig.sim.publish("HAND_COMMAND", hand_command(msgs.hand_command_t.MODE_VELOCITY, 1.5))
     rig.sim.run_for(2.0)
@@ -61,6 +59,14 @@ def holding():
     rig.sim.run_for(1.0)  # at rest
     yield rig
     rig.sim.close()
+
+
+def grasp_at(cube_position) -> np.ndarray:
+    """The grasp frame of GRASP on an upright cube at ``cube_position``."""
+    pose = np.eye(4)
+    pose[:3, :3] = Rotation.from_quat(GRASP.orientation).as_matrix()
+    pose[:3, 3] = np.asarray(cube_position) + GRASP.position_m
+    return pose
 
 
 def move(rig, hold: JointHold, start: np.ndarray, end: np.ndarray, seconds: float) -> None:
