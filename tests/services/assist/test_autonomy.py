@@ -90,11 +90,11 @@ def test_pushing_away_for_long_enough_breaks_away_and_resets_the_start():
     objects = [cube(1, 0.6, 0.0)]
     position = np.array([0.6, 0.0, 0.15])
     decisions = []
-    for _ in range(40):  # up, away from the top grasp, at 0.1 m/s
+    for _ in range(60):  # up, away from the top grasp, at 0.1 m/s
         decisions.append(decide(assist, position, velocity=(0.0, 0.0, 0.1), objects=objects))
         position = position + np.array([0.0, 0.0, 0.1]) * DT * 0.2  # held back by the assistance: slow
     broken = [d.breakaway for d in decisions]
     first = broken.index(True)
-    # the low-passed push (tau 0.3 s) passes 0.05 m/s after 0.3 ln 2 = 0.21 s, then the 0.5 s hold
-    assert 0.68 <= first * DT <= 0.74
+    # the low-passed push (tau 0.3 s) passes 0.08 m/s after 0.3 ln 5 = 0.48 s, then the 0.5 s hold
+    assert 0.96 <= first * DT <= 1.02
     assert all(broken[first:]) and all(d.alpha == 1.0 for d in decisions[first:])
