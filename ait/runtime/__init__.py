@@ -3,5 +3,6 @@
 from ait.runtime.lockstep import Lockstep
 from ait.runtime.params import ParamError, param
 from ait.runtime.service import Input, NoParams, Periodic, Service
+from ait.runtime.trouble import Trouble
 
-__all__ = ["Input", "Lockstep", "NoParams", "ParamError", "Periodic", "Service", "param"]
+__all__ = ["Input", "Lockstep", "NoParams", "ParamError", "Periodic", "Service", "Trouble", "param"]

@@ -10,11 +10,12 @@ why the look-ahead is the inverse of that gain. Without a goal, a grasp in reach
 or none), alpha is 1: no motion toward a phantom.
 """
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
+from ait import quaternions
 from ait.model_library.fields import ModelLibraryError
 from ait.model_library.objects import Grasp, load_object
 from ait.robot.description import RobotDescription
@@ -82,7 +83,7 @@ class Autonomy:
     def decide(self, hand2world: np.ndarray, q: np.ndarray, velocity_m_s: np.ndarray, grasp_velocity: float,
                objects: list[SeenObject] | None, holding: bool, hand_open: bool, dt: float) -> Decision:
         hand_m = hand2world[:3, 3]
-        hand_xyzw = Rotation.from_matrix(hand2world[:3, :3]).as_quat()
+        hand_xyzw = quaternions.from_matrix(hand2world[:3, :3])
         if self.start_m is None or self.hand.just_released:
             self.start_m = hand_m.copy()
         goals = [] if holding or not objects else [o for o in objects if _grasps(o.type)]
@@ -144,6 +145,7 @@ class Autonomy:
         return broken
 
 
+@functools.cache  # the library is read once per process, like load_object's own cache
 def _grasps(type_name: str) -> tuple[Grasp, ...]:
     """The grasps of an object that moves as a whole (a door's lever grasp moves with the lever);
     none for a fixture or a type the model library does not have."""
@@ -156,6 +158,6 @@ def _grasps(type_name: str) -> tuple[Grasp, ...]:
 
 def _pose(envelope: Envelope) -> np.ndarray:
     pose = np.eye(4)
-    pose[:3, :3] = Rotation.from_quat(envelope.orientation_xyzw).as_matrix()
+    pose[:3, :3] = quaternions.to_matrix(envelope.orientation_xyzw)
     pose[:3, 3] = envelope.grasp_m
     return pose

@@ -19,8 +19,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
+from ait import quaternions
 from ait.model_library.objects import Grasp
 
 
@@ -43,14 +43,15 @@ class CostGains:
 
 
 def world_envelopes(grasps: Sequence[Grasp], position_m, orientation_xyzw) -> list[Envelope]:
-    """The envelopes of an object's grasps (object frame) with the object at this pose."""
-    object2world = Rotation.from_quat(orientation_xyzw)
+    """The envelopes of an object's grasps (object frame) with the object at this pose; all grasps
+    turned at once, since this runs every cycle on the goal's grasps."""
+    object2world = quaternions.to_matrix(orientation_xyzw)
     position_m = np.asarray(position_m, dtype=float)
-    return [Envelope(grasp.name, position_m + object2world.apply(grasp.position_m),
-                     position_m + object2world.apply(grasp.launch_point_m),
-                     (object2world * Rotation.from_quat(grasp.orientation)).as_quat(),
-                     grasp.cone.half_angle_rad, grasp.cone.radius_m)
-            for grasp in grasps]
+    at = position_m + np.array([g.position_m for g in grasps]) @ object2world.T
+    launch = position_m + np.array([g.launch_point_m for g in grasps]) @ object2world.T
+    turned = quaternions.multiply(orientation_xyzw, np.array([g.orientation for g in grasps]))
+    return [Envelope(g.name, at[i], launch[i], turned[i], g.cone.half_angle_rad, g.cone.radius_m)
+            for i, g in enumerate(grasps)]
 
 
 def progress(envelope: Envelope, hand_m: np.ndarray) -> float:

@@ -19,7 +19,7 @@ from ait import msgs
 from ait.bci.decoder import BadBin
 from ait.bci.kalman import KalmanDecoder
 from ait.bci.ole import OleDecoder
-from ait.runtime import Input, ParamError, Service, param
+from ait.runtime import Input, ParamError, Service, Trouble, param
 from ait.validation import MAX_USER_SPEED_M_S
 
 KINDS = {cls.kind: cls for cls in (OleDecoder, KalmanDecoder)}
@@ -50,7 +50,7 @@ class Decoder(Service):
         if p.kind not in KINDS:
             raise ParamError(f"decoder: kind {p.kind!r} is not one of {', '.join(KINDS)}")
         self.decoder = KINDS[p.kind].load(p.decoder_path, p.expected_channels)
-        self.refusal = ""  # why the latest bin was refused; "" while bins decode
+        self.refusing = Trouble(self.ctx, "decoder", "refusing bins", "decoding bins again")
         self.last_bin_index = None
         self.ctx.metrics.update(bins_decoded=0, bins_refused=0, bins_lost=0, decode_ms=0.0)
         self.ctx.log.info("decoder: %s decoder for %d channels from %s", p.kind, p.expected_channels,
@@ -64,10 +64,10 @@ class Decoder(Service):
             decoded = self.decoder.decode(np.frombuffer(msg.counts, dtype="<i2"))
         except BadBin as error:
             self.ctx.metrics["bins_refused"] += 1
-            return self._refusing(str(error))
+            return self.refusing.report(str(error))
         self.ctx.metrics["decode_ms"] = 1e3 * (clock() - started)
         self.ctx.metrics["bins_decoded"] += 1
-        self._refusing("")
+        self.refusing.report("")
         self.ctx.publish("USER_COMMAND", command(msg.utime, decoded))
 
     def _count_lost(self, bin_index: int) -> None:
@@ -79,18 +79,6 @@ class Decoder(Service):
             self.ctx.log.warning("decoder: %d bins lost before bin %d; further losses are counted in "
                                  "the heartbeat's bins_lost, not logged", lost, bin_index)
         self.ctx.metrics["bins_lost"] += lost
-
-    def _refusing(self, reason: str) -> None:
-        """Reports a change between decoding and refusing bins, once."""
-        if reason == self.refusal:
-            return
-        self.refusal = reason
-        if reason:
-            self.ctx.log.warning("decoder: refusing bins: %s", reason)
-            self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, f"refusing bins: {reason}")
-        else:
-            self.ctx.log.info("decoder: decoding bins again")
-            self.ctx.set_state(msgs.heartbeat_t.STATE_RUNNING)
 
 
 def command(bin_utime: int, decoded: np.ndarray) -> msgs.user_command_t:

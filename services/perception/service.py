@@ -22,7 +22,7 @@ import numpy as np
 
 from ait import msgs
 from ait.robot import load_description
-from ait.runtime import Input, Periodic, Service, param
+from ait.runtime import Input, Periodic, Service, Trouble, param
 from ait.services.perception.cloud import BadFrame, DepthFrame, decode_frame
 from ait.services.perception.occlusion import seen_in
 from ait.services.perception.pipeline import perceive
@@ -72,7 +72,7 @@ class Perception(Service):
         self.hand = OPEN_FLAT_HAND
         self.good: tuple[int, list[Track]] = (0, [])  # the last usable frame's time (0: none) and tracks
         self.published_us: int | None = None
-        self.skipping = ""  # the reason, numbers as #, while frames are skipped
+        self.skipping = Trouble(self.ctx, "perception", "skipping frames", "frames usable again")
         self.ctx.metrics.update(frames=0, frames_skipped=0, detections=0, tracks=0)
 
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
@@ -97,7 +97,7 @@ class Perception(Service):
         perceived = clock()
         tracks = self.tracker.update(msg.utime, result.detections, self._visibility(frame, joints))
         self.good = (msg.utime, tracks)
-        self._skipping("")
+        self.skipping.report("")
         self._publish(now, stale=False)
         m = self.ctx.metrics
         m.update({f"{stage}_ms": 1e3 * s for stage, s in result.stage_s.items()})
@@ -131,18 +131,8 @@ class Perception(Service):
         self._publish(now, stale=True)
 
     def _skipping(self, reason: str) -> None:
-        """Reports a change between using frames and skipping them (or skipping them for another
-        reason: numbers aside), once."""
-        key = NUMBER.sub("#", reason)
-        if key == self.skipping:
-            return
-        self.skipping = key
-        if key:
-            self.ctx.log.warning("perception: skipping frames: %s", reason)
-            self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, f"skipping frames: {reason}")
-        else:
-            self.ctx.log.info("perception: frames usable again")
-            self.ctx.set_state(msgs.heartbeat_t.STATE_RUNNING)
+        """Skipping frames, for this reason: numbers aside, the same reason is the same problem."""
+        self.skipping.report(reason, NUMBER.sub("#", reason))
 
     def _publish(self, now: int, stale: bool) -> None:
         frame_utime, tracks = self.good

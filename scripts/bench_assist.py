@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Measures the assistance's step on this machine and prints the figures.
+
+The assist service's USER_COMMAND handler in AIT mode (forward kinematics, goal posterior, capture
+envelopes, arbitration, hand assistance, building SERVO_TARGET and ASSIST_STATUS), with 10 cubes
+of 8 grasps each on the table and the hand sweeping over them; p50 / p99 / max (target p99 < 1 ms).
+The reach of an object's grasps (batched IK) is solved once per object pose: its first solve is
+reported apart, since it falls on the cycle an object is first seen or has moved.
+
+Usage: python scripts/bench_assist.py [--cycles 3000]
+"""
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from ait import msgs
+from ait.runtime import Lockstep
+from ait.services.assist import Assist
+from ait.services.assist.service import AssistParams
+
+N_OBJECTS = 10
+COMMAND_PERIOD_S = 0.02
+
+
+class TimedAssist(Assist):
+    durations: list[float] = []
+
+    def on_command(self, msg, now):
+        started = time.perf_counter()
+        super().on_command(msg, now)
+        self.durations.append(time.perf_counter() - started)
+
+
+def objects(now: int) -> msgs.objects_t:
+    out = msgs.objects_t()
+    out.utime = out.frame_utime = now
+    for i in range(N_OBJECTS):
+        obj = msgs.detected_object_t()
+        obj.track_id, obj.type, obj.score, obj.last_seen_utime = i, "cube_75mm", 1.0, now
+        angle = math.pi * (i / (N_OBJECTS - 1) - 0.5)
+        obj.position = [0.35 + 0.25 * math.cos(angle), 0.35 * math.sin(angle), 0.0375]
+        obj.orientation = [0.0, 0.0, math.sin(0.1 * i), math.cos(0.1 * i)]
+        out.objects.append(obj)
+    out.num_objects = N_OBJECTS
+    return out
+
+
+def wam_state(now: int, t: float) -> msgs.wam_state_t:
+    """The arm sweeping the hand over the table: J1 turning, J2 and J4 nodding."""
+    state = msgs.wam_state_t()
+    state.utime = now
+    state.position = [0.6 * math.sin(0.5 * t), 0.9 + 0.2 * math.sin(t), 0.0, 1.9 + 0.3 * math.sin(0.7 * t),
+                      0.0, 0.8, 0.0]
+    state.safety = msgs.wam_state_t.SAFETY_ACTIVE
+    return state
+
+
+def measure(cycles: int) -> np.ndarray:
+    TimedAssist.durations.clear()
+    with Lockstep(seed=1) as sim:
+        sim.add(TimedAssist, AssistParams(mode="ait"))
+        sim.start()
+        for i in range(cycles):
+            t = i * COMMAND_PERIOD_S
+            sim.publish("OBJECTS", objects(sim.now))
+            sim.publish("WAM_STATE", wam_state(sim.now, t))
+            command = msgs.user_command_t()
+            command.utime, command.source = sim.now, "bench"
+            command.velocity = [0.05 * math.cos(t), 0.05 * math.sin(t), -0.02]
+            command.grasp_velocity = 0.0
+            sim.publish("USER_COMMAND", command)
+            sim.run_for(COMMAND_PERIOD_S)
+    return np.array(TimedAssist.durations) * 1e3
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--cycles", type=int, default=3000)
+    args = parser.parse_args()
+    durations = measure(args.cycles)
+    first, steady = durations[:N_OBJECTS + 1], durations[N_OBJECTS + 1:]
+    p50, p99 = np.percentile(steady, [50, 99])
+    print(f"assist step, AIT, {N_OBJECTS} objects x 8 grasps, {len(steady)} cycles: p50 {p50:.3f} ms, "
+          f"p99 {p99:.3f} ms, max {steady.max():.3f} ms (target p99 < 1 ms)")
+    print(f"first cycles (reach of G*'s grasps solved once per object): max {first.max():.3f} ms")
+
+
+if __name__ == "__main__":
+    main()
