@@ -48,6 +48,9 @@ class AutonomyParams:
     ik: IkParams = IkParams()
     breakaway: BreakAwayParams = BreakAwayParams()
     hand: HandAssistParams = HandAssistParams()
+    # (lower, upper) corners of the world box above a release area: there a held object is let go
+    # of on a plain open signal, the hand held steady meanwhile; None: no release area
+    release_area_m: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -86,6 +89,8 @@ class Autonomy:
         hand_xyzw = quaternions.from_matrix(hand2world[:3, :3])
         if self.start_m is None or self.hand.just_released:
             self.start_m = hand_m.copy()
+        if holding and self._over_release_area(hand_m):
+            return self._releasing(hand_m, velocity_m_s, grasp_velocity, hand_open, dt)
         goals = [] if holding or not objects else [o for o in objects if _grasps(o.type)]
         if not goals:
             return self._unassisted(grasp_velocity, holding, hand_open, dt)
@@ -107,6 +112,19 @@ class Autonomy:
                                 dt)
         return Decision(position, orientation, hand, ids, probabilities, chosen.track_id, envelope.name, inside, t,
                         alpha, broken)
+
+    def _over_release_area(self, hand_m: np.ndarray) -> bool:
+        area = self.params.release_area_m
+        return area is not None and bool(np.all(hand_m >= area[0]) and np.all(hand_m <= area[1]))
+
+    def _releasing(self, hand_m: np.ndarray, velocity_m_s: np.ndarray, grasp_velocity: float, hand_open: bool,
+                   dt: float) -> Decision:
+        """Above the release area: the position steadied (the user keeps alpha_min of it) and the
+        object let go of at the first open signal."""
+        alpha = self.params.alpha_min
+        position = hand_m + alpha * np.asarray(velocity_m_s) * self.params.user_lookahead_s
+        hand = self.hand.update(grasp_velocity, None, np.inf, True, hand_open, dt, quick_release=True)
+        return Decision(position, self.wrist_xyzw, hand, alpha=alpha)
 
     def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float,
                     ids=(), probabilities=(), chosen: int = -1) -> Decision:

@@ -49,15 +49,17 @@ class HandAssist:
         self.just_released = False  # the hand opened after a release in the last update
 
     def update(self, grasp_velocity: float, grasp: Grasp | None, distance_m: float, holding: bool,
-               hand_open: bool, dt: float) -> HandAction:
+               hand_open: bool, dt: float, quick_release: bool = False) -> HandAction:
         """``grasp``: the chosen grasp while the hand is in its envelope under assistance, else None;
-        ``distance_m``: from the hand to its grasp pose; ``holding``: fingers press on something.
-        Returns what the hand should do."""
+        ``distance_m``: from the hand to its grasp pose; ``holding``: fingers press on something;
+        ``quick_release``: above a release area, where any open signal lets go. Returns what the
+        hand should do."""
         p = self.params
         decay = math.exp(-dt / p.release_time_constant_s)
         self.open_signal = decay * self.open_signal + (1.0 - decay) * max(-grasp_velocity, 0.0)
         self.just_released = False
-        if self.state == Status.HAND_SQUEEZE and holding and self.open_signal > p.release_threshold:
+        opening = self.open_signal > p.release_threshold or quick_release and grasp_velocity < -p.close_threshold
+        if self.state == Status.HAND_SQUEEZE and holding and opening:
             self.state = Status.HAND_RELEASE
         if self.state == Status.HAND_RELEASE:
             if not hand_open:

@@ -47,6 +47,9 @@ class AssistParams:
     release_threshold: float = param(0.4, "low-passed open signal that releases a held object")
     release_time_constant_s: float = param(0.3, "time constant of the release signal's low-pass")
     open_rad: float = param(0.3, "rad, after a release the hand is open when every inner link is below this")
+    release_area_lower_m: tuple[float, float, float] = param(
+        (0.0, 0.0, 0.0), "lower corner of the world box above the release area (equal corners: none)")
+    release_area_upper_m: tuple[float, float, float] = param((0.0, 0.0, 0.0), "its upper corner")
     breakaway_hold_s: float = param(0.5, "s of disagreement with the assistance that give the user control")
     breakaway_rejoin_s: float = param(1.0, "s of agreement that give it back")
 
@@ -71,6 +74,8 @@ class Assist(Service):
         for name in ("max_angular_speed", "assist_speed", "user_lookahead_s", "cost_per_m"):
             if getattr(p, name) <= 0:
                 raise ParamError(f"assist: {name} must be positive, not {getattr(p, name)}")
+        if any(low > high for low, high in zip(p.release_area_lower_m, p.release_area_upper_m)):
+            raise ParamError(f"assist: release_area_lower_m {p.release_area_lower_m} is above its upper corner")
         if not 0.0 < p.alpha_min < 1.0:
             raise ParamError(f"assist: alpha_min must be in (0, 1), not {p.alpha_min}")
         self.description = load_description()
@@ -144,7 +149,9 @@ class Assist(Service):
 
 
 def _autonomy_params(p: AssistParams) -> AutonomyParams:
+    area = (p.release_area_lower_m, p.release_area_upper_m)
     return AutonomyParams(
+        release_area_m=None if area[0] == area[1] else area,
         cost_per_m=p.cost_per_m, cost_threshold=p.grasp_cost_threshold, slope=p.arbitration_slope,
         alpha_min=p.alpha_min, user_lookahead_s=p.user_lookahead_s,
         breakaway=BreakAwayParams(hold_s=p.breakaway_hold_s, rejoin_s=p.breakaway_rejoin_s),
