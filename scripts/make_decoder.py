@@ -20,7 +20,7 @@ import yaml
 
 from ait.bci.calibration import simulate_calibration
 from ait.bci.population import PROFILES
-from ait.services.calibration.cli import report_path
+from ait.tools.calibrate import report_path
 from ait.services.calibration.rig import summary
 
 

@@ -20,9 +20,9 @@ def test_two_processes_exchange_messages_and_a_third_joins_late():
             "the pinger got no answers from the ponger"
         answered = metric(heartbeats.latest["pinger"], "answers")
         assert 0 < metric(heartbeats.latest["pinger"], "round_trip_s") < 0.05
-        ponger_beat = heartbeats.latest["ponger"]
-        assert 0 < metric(ponger_beat, "on_command_ms_p50") <= metric(ponger_beat, "on_command_ms_p99") < 50, \
+        assert heartbeats.wait_for(lambda hb: metric(hb.get("ponger"), "on_command_ms_p50") > 0, timeout_s=5), \
             "the handler's compute time is in the heartbeat"
+        assert metric(heartbeats.latest["ponger"], "on_command_ms_p99") < 50
 
         listener = start_service(LISTENER, url)
         assert heartbeats.wait_for(lambda hb: metric(hb.get("listener"), "targets") >= 10, timeout_s=15), \

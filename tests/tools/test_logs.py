@@ -99,6 +99,7 @@ def test_log_of_the_native_logger(tmp_path):
         bus = lcm.LCM(url)
         wait_until_logging(bus, path)
         publish_at(bus, rate_hz=200, ticks=100)
+        wait_until_written(path)
     finally:
         logger.send_signal(signal.SIGINT)
         assert logger.wait(timeout=10) == 0
@@ -118,6 +119,15 @@ def wait_until_logging(bus, path, timeout_s=5.0):
         assert time.monotonic() < deadline, "lcm-logger wrote nothing"
         bus.publish("PROBE", b"probe")
         time.sleep(0.02)
+
+
+def wait_until_written(path, quiet_s=0.1, timeout_s=2.0):
+    """Until the log has stopped growing: what is in flight reaches the file before the logger stops."""
+    deadline = time.monotonic() + timeout_s
+    size = -1
+    while path.stat().st_size != size and time.monotonic() < deadline:
+        size = path.stat().st_size
+        time.sleep(quiet_s)
 
 
 def publish_at(bus, rate_hz, ticks):

@@ -10,7 +10,7 @@ from ait.bci.ole import OleDecoder
 from ait.bci.population import SUBJECT_1, SUBJECT_2
 from ait.cli import main
 from ait.runtime import Lockstep
-from ait.services.calibration.cli import report_path, step1_path
+from ait.tools.calibrate import report_path, step1_path
 from ait.services.calibration.rig import Session, calibrate_on_rig
 from ait.services.decoder import Decoder
 from ait.services.decoder.service import DecoderParams
