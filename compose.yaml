@@ -57,8 +57,9 @@ services:
 
   assist:
     <<: *service
-    # USER_COMMAND to SERVO_TARGET, once per command; --set mode=dc: the user's velocities as they are
-    command: ["ait", "run", "assist"]
+    # USER_COMMAND to SERVO_TARGET, once per command, with autonomy infused teleoperation;
+    # mode=dc for direct control (the user's velocities as they are)
+    command: ["ait", "run", "assist", "--set", "mode=ait"]
     healthcheck:
       test: ["CMD", "ait", "health", "assist", "--timeout-s", "3"]
       interval: 10s
