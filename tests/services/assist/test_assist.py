@@ -66,3 +66,35 @@ def test_bad_parameters_are_refused_at_start(params, message):
         sim.add(Assist, params)
         with pytest.raises(ParamError, match=message):
             sim.start()
+
+
+def objects_message(now: int, stale: bool) -> msgs.objects_t:
+    cube = msgs.detected_object_t()
+    cube.track_id, cube.type, cube.score, cube.last_seen_utime = 3, "cube_50mm", 1.0, now
+    cube.position, cube.orientation = [0.52, 0.0, 0.025], [0.0, 0.0, 0.0, 1.0]
+    msg = msgs.objects_t()
+    msg.utime = msg.frame_utime = now
+    msg.stale, msg.objects, msg.num_objects = stale, [cube], 1
+    return msg
+
+
+@pytest.mark.parametrize("stale", [False, True])
+def test_stale_objects_give_no_assistance_and_fresh_ones_do(assist_rig, stale):
+    rig = assist_rig(AssistParams(mode="ait"))
+    statuses, targets = [], []
+    rig.sim.tap("ASSIST_STATUS", lambda channel, data, now: statuses.append(msgs.assist_status_t.decode(data)))
+    rig.sim.tap("SERVO_TARGET", lambda channel, data, now: targets.append(msgs.servo_target_t.decode(data)))
+    rig.sim.run_for(0.1)
+    for _ in range(round(3.5 / COMMAND_PERIOD_S)):  # the hand to 7 cm above the top grasp: inside its envelope
+        rig.sim.publish("OBJECTS", objects_message(rig.sim.now, stale))
+        hand = grasp(rig.last())[:3, 3]
+        rig.sim.publish("USER_COMMAND", user_command(rig.sim.now, velocity=np.clip(
+            2.0 * (np.array([0.52, 0.0, 0.125]) - hand), -0.1, 0.1)))
+        rig.sim.run_for(COMMAND_PERIOD_S)
+    assert all(s.mode == msgs.assist_status_t.MODE_AIT for s in statuses)
+    if stale:
+        assert all(s.num_goals == 0 and s.alpha == 1.0 for s in statuses), "never motion toward a phantom"
+        assert all(t.translation_mode == msgs.servo_target_t.TARGET_VELOCITY for t in targets)
+    else:
+        assert statuses[-1].chosen_track_id == 3 and statuses[-1].in_envelope and statuses[-1].alpha < 1.0
+        assert targets[-1].translation_mode == msgs.servo_target_t.TARGET_POSE
