@@ -18,6 +18,7 @@ SUBCOMMANDS = (
     "ait.tools.spy",        # ait spy
     "ait.tools.msggen",     # ait msgs
     "ait.tools.calibrate",  # ait calibrate
+    "ait.study.cli",        # ait study
 )
 
 
