@@ -86,14 +86,14 @@ def simulate_calibration(profile: SubjectProfile, rng: np.random.Generator, task
     bin_s, window_s = profile.bin_s, profile.smoothing_window_s
 
     def fitted(blocks: list[tuple[np.ndarray, np.ndarray]]) -> OleDecoder:
-        rates_hz = np.concatenate([_smoothed_hz(counts, bin_s, window_s) for counts, _ in blocks])
+        rates_hz = np.concatenate([smoothed_hz(counts, bin_s, window_s) for counts, _ in blocks])
         return fit_step(rates_hz, np.concatenate([ideal for _, ideal in blocks]), bin_s=bin_s, window_s=window_s)
 
     step1 = fitted([_run_block(population, task, rng, step1_trials, engagement=task.observation_engagement)])
     step2 = fitted([_run_block(population, task, rng, trials_per_block, decoder=step1, attenuation=attenuation)
                     for attenuation in schedule])
     counts, ideal = _run_block(population, task, rng, held_out_trials)
-    return CalibrationResult(report(_decoded(step1, counts), ideal), report(_decoded(step2, counts), ideal),
+    return CalibrationResult(report(decoded_by(step1, counts), ideal), report(decoded_by(step2, counts), ideal),
                              step1, step2)
 
 
@@ -121,11 +121,13 @@ def _run_block(population: Population, task: ReachTask, rng: np.random.Generator
     return np.array(counts), np.array(ideals)
 
 
-def _smoothed_hz(counts: np.ndarray, bin_s: float, window_s: float) -> np.ndarray:
+def smoothed_hz(counts: np.ndarray, bin_s: float, window_s: float) -> np.ndarray:
+    """(T, N) counts as the decoder sees them: smoothed rates, Hz."""
     smoother = Smoother(counts.shape[1], bin_s, window_s)
     return np.array([smoother.push(bin_counts) for bin_counts in counts])
 
 
-def _decoded(decoder: Decoder, counts: np.ndarray) -> np.ndarray:
+def decoded_by(decoder: Decoder, counts: np.ndarray) -> np.ndarray:
+    """(T, 4) commands of a decoder run afresh over (T, N) counts."""
     decoder.reset()
     return np.array([decoder.decode(bin_counts) for bin_counts in counts])

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ait.bci.calibration import ASSISTANCE_SCHEDULE, Report, _decoded, _smoothed_hz, fit_step, report
+from ait.bci.calibration import ASSISTANCE_SCHEDULE, Report, decoded_by, fit_step, report, smoothed_hz
 from ait.bci.ole import OleDecoder
 from ait.bci.population import SubjectProfile
 from ait.runtime import Lockstep
@@ -85,7 +85,7 @@ def calibrate_on_rig(profile: SubjectProfile, seed: int, step1_path: Path, sessi
     step2 = fit_blocks(profile, [run("assist", session.step2_targets, attenuation, step1_path)
                                  for attenuation in session.schedule])
     counts, ideal = run("held_out", session.held_out_targets)
-    return RigCalibration(report(_decoded(step1, counts), ideal), report(_decoded(step2, counts), ideal),
+    return RigCalibration(report(decoded_by(step1, counts), ideal), report(decoded_by(step2, counts), ideal),
                           step1, step2, blocks)
 
 
@@ -129,6 +129,6 @@ def fit_blocks(profile: SubjectProfile, blocks: list[tuple[np.ndarray, np.ndarra
     of each bin against the ideal velocity ``lag_s`` earlier."""
     bin_s, window_s = profile.bin_s, profile.smoothing_window_s
     lag = round(lag_s / bin_s)
-    rates_hz = np.concatenate([_smoothed_hz(counts, bin_s, window_s)[lag:] for counts, _ in blocks])
+    rates_hz = np.concatenate([smoothed_hz(counts, bin_s, window_s)[lag:] for counts, _ in blocks])
     ideal = np.concatenate([ideal[:len(ideal) - lag] for _, ideal in blocks])
     return fit_step(rates_hz, ideal, bin_s=bin_s, window_s=window_s)
