@@ -17,6 +17,7 @@ REGISTRY: dict[str, str] = {
     "sim_objects": "ait.services.sim_objects:SimObjects",
     "subject": "ait.services.subject:Subject",
     "teleop": "ait.services.teleop:Teleop",
+    "trials": "ait.services.trials:Trials",
 }
 
 
