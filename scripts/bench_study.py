@@ -8,15 +8,19 @@ stand-in that only instructs the transport (the trial then runs the full two min
 case). Per service: its handlers (decode, validation, handler) and its periodic tasks; "bus and
 recorder" is the rest.
 
-Usage: python scripts/bench_study.py [--seconds 120] [--mode ait] [--object cube_50mm] [--skip-vision]
+The trial runs until the experimenter ends it (at the latest the 2-minute limit); the ratio of
+virtual to wall time is the figure to compare with real time.
+
+Usage: python scripts/bench_study.py [--seconds 120] [--modes ait,dc] [--object cube_50mm] [--skip-vision]
 """
 
 import argparse
+import tempfile
 import time
 from collections import defaultdict
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from itertools import product
 from pathlib import Path
-import tempfile
 
 from ait import msgs
 from ait.runtime import Lockstep, Periodic, Service, param
@@ -66,8 +70,9 @@ def timed(spent: dict, key: str, fn):
     return run
 
 
-def one_trial(config: StudyConfig, obj: str, mode: str, seconds: float, decoder_path: Path) -> tuple[float, float, dict]:
-    """(set-up s, run s, per-service s) of one trial of ``seconds`` virtual."""
+def one_trial(config: StudyConfig, obj: str, mode: str, seconds: float,
+              decoder_path: Path) -> tuple[float, float, float, dict]:
+    """(set-up s, run s, virtual s, per-service s) of one trial, ``seconds`` virtual at most."""
     spent: dict[str, float] = defaultdict(float)
     experimenter = trials_service if "trials" in REGISTRY else instruct
     started = time.perf_counter()
@@ -75,17 +80,16 @@ def one_trial(config: StudyConfig, obj: str, mode: str, seconds: float, decoder_
     with Lockstep(seed=config.seed) as sim:
         sim.tap(CHANNEL_REGEX, timed(spent, "(study recorder)", recorder.on_message))
         compose(sim, config, obj, mode, decoder_path, experimenter)
-        for host in sim.hosts:
+        for host in sim.hosts:  # before start(), which queues the timers
             host.deliver = timed(spent, host.name, host.deliver)
-            host.timers[:] = [type(timer)(timer.name, timer.period_us, timed(spent, host.name, timer.fire), timer.stats)
-                              for timer in host.timers]
+            host.timers[:] = [replace(timer, fire=timed(spent, host.name, timer.fire)) for timer in host.timers]
         sim.start()
         set_up_s = time.perf_counter() - started
         spent.clear()
-        started = time.perf_counter()
+        started, begin = time.perf_counter(), sim.now
         sim.run_for(seconds, stop_when=lambda: recorder.ended >= 1)
         run_s = time.perf_counter() - started
-        virtual_s = (sim.now - sim.hosts[0]._started_us) / 1e6
+        virtual_s = (sim.now - begin) / 1e6
     spent["(bus and lockstep)"] = run_s - sum(spent.values())
     return set_up_s, run_s, virtual_s, dict(spent)
 
@@ -93,18 +97,18 @@ def one_trial(config: StudyConfig, obj: str, mode: str, seconds: float, decoder_
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=120.0, help="virtual s of the trial (default 120)")
-    parser.add_argument("--mode", default="ait")
+    parser.add_argument("--modes", default="ait,dc")
     parser.add_argument("--object", default="cube_50mm")
     parser.add_argument("--skip-vision", action="store_true")
     args = parser.parse_args()
     print(f"experimenter: {'trials service' if 'trials' in REGISTRY else 'instruction-only stand-in'}")
     with tempfile.TemporaryDirectory() as folder:
-        for vision in (False,) if args.skip_vision else (False, True):
-            config = StudyConfig("arat", 1, (args.mode,), 1, 0, (args.object,), vision, args.seconds)
+        for vision, mode in product((False,) if args.skip_vision else (False, True), args.modes.split(",")):
+            config = StudyConfig("arat", 1, (mode,), 1, 0, (args.object,), vision, args.seconds)
             decoder_path = decoder_file(config.profile, config.seed, Path(folder))
-            set_up_s, run_s, virtual_s, spent = one_trial(config, args.object, args.mode, args.seconds, decoder_path)
+            set_up_s, run_s, virtual_s, spent = one_trial(config, args.object, mode, args.seconds, decoder_path)
             label = "vision (camera + perception)" if vision else "ground truth (sim_objects)"
-            print(f"\n{label}: {virtual_s:.1f} s virtual in {run_s:.1f} s wall "
+            print(f"\n{label}, {mode}: {virtual_s:.1f} s virtual in {run_s:.1f} s wall "
                   f"({virtual_s / run_s:.2f}x real time), set-up {set_up_s:.1f} s")
             for name, seconds in sorted(spent.items(), key=lambda item: -item[1]):
                 print(f"  {name:24s} {seconds:7.2f} s  {100 * seconds / run_s:5.1f} %")

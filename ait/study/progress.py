@@ -7,8 +7,8 @@ import time
 class Progress:
     """``update(done, note)`` redraws ``[####....] done/total note  wall``; ``close()`` ends the line."""
 
-    def __init__(self, total: int, stream=sys.stderr, width: int = 24):
-        self.total, self.stream, self.width = max(total, 1), stream, width
+    def __init__(self, total: int, stream=None, width: int = 24):
+        self.total, self.stream, self.width = max(total, 1), stream or sys.stderr, width
         self.started = time.perf_counter()
 
     def update(self, done: float, note: str = "") -> None:

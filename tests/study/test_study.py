@@ -1,0 +1,77 @@
+"""Studies in lockstep: the rig's services composed per block, scored from the bus, written out.
+
+The scripted experimenter (:mod:`.scripted`) gives known events, so the records are checked value by
+value; the trials service, once registered, runs a short real study through ``ait study``.
+"""
+
+import csv
+import json
+
+import pytest
+
+from ait.cli import main
+from ait.services import REGISTRY
+from ait.study.files import write_study
+from ait.study.runner import StudyConfig, run_study
+from tests.study.scripted import DESTINATION_M, scripted
+
+CONFIG = StudyConfig("arat", 1, ("dc",), trials=1, seed=4, objects=("cube_50mm",))
+
+
+@pytest.fixture(scope="module")
+def scripted_study(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("study")
+    return run_study(CONFIG, folder, experimenter=scripted), folder
+
+
+def test_a_block_is_scored_from_the_experimenters_events_and_the_arms_path(scripted_study):
+    result, _ = scripted_study
+    [record], [trial] = result.records, result.trials
+    assert {k: record[k] for k in ("protocol", "subject", "mode", "object", "trial", "seed")} == \
+        {"protocol": "arat", "subject": 1, "mode": "dc", "object": "cube_50mm", "trial": 0, "seed": 4}
+    assert (record["success"], record["completion_s"], record["first_grasp_s"], record["drops"]) == \
+        (True, 4.0, 1.5, 1)
+    assert 40 <= len(trial.t_s) <= 201, "4 s of the arm at 50 Hz"
+    assert 0.05 < record["path_length_m"] < 2.0 and record["submovements"] >= 1, "the subject moved"
+    assert trial.destination_m.tolist() == list(DESTINATION_M)
+    assert trial.object_start_m[:2] == pytest.approx([0.5, 0.1], abs=0.01), "the scene's cube_50mm"
+
+
+def test_the_same_seed_gives_the_same_records(scripted_study, tmp_path):
+    again = run_study(CONFIG, tmp_path, experimenter=scripted)
+    assert again.records == scripted_study[0].records
+
+
+def test_the_study_folder_holds_records_table_and_plot(scripted_study):
+    result, folder = scripted_study
+    paths = write_study(result, folder, "test")
+    assert {path.name for path in paths} == {"records.jsonl", "records.csv", "summary.md",
+                                             "trajectories_cube_50mm.png"}
+    assert [json.loads(line) for line in (folder / "records.jsonl").read_text().splitlines()] == result.records
+    with (folder / "records.csv").open() as stream:
+        assert [row["completion_s"] for row in csv.DictReader(stream)] == ["4.0"]
+    assert "| Subject 1 | cube_50mm | 1/1 (100 %) |" in (folder / "summary.md").read_text()
+    assert (folder / "trajectories_cube_50mm.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_command_refuses_an_object_the_protocol_lacks(capsys):
+    assert main(["study", "arat", "--objects", "block_wood"]) == 2
+    assert "arat has no object block_wood" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+@pytest.mark.skipif("trials" not in REGISTRY, reason="the trials service is not registered yet")
+def test_a_short_arat_study_with_the_trials_service(tmp_path, capsys):
+    out = tmp_path / "study"
+    assert main(["study", "arat", "--subject", "1", "--modes", "ait,dc", "--trials", "1", "--seed", "0",
+                 "--objects", "cube_50mm", "--time-limit-s", "12", "--out", str(out)]) == 0
+    records = [json.loads(line) for line in (out / "records.jsonl").read_text().splitlines()]
+    assert [(r["mode"], r["trial"]) for r in records] == [("ait", 0), ("dc", 0)]
+    for r in records:
+        assert r["outcome"] in ("SUCCESS", "FAILURE", "TIMEOUT")
+        assert r["duration_s"] <= 12.0 + 1e-6 and r["path_length_m"] > 0
+        assert (r["completion_s"] is not None) == r["success"]
+    printed = capsys.readouterr().out
+    assert "| Subject 1 | cube_50mm |" in printed and "cannot rate difficulty" in printed
+    assert (out / "trajectories_cube_50mm.png").exists()
+    assert (out / "decoder_subject_1_seed0.npz").exists(), "calibrated on first use, kept beside the results"
