@@ -39,7 +39,8 @@ class LineReader:
     def __init__(self, stream: TextIO | None = None):
         self._lines: queue.SimpleQueue[str] = queue.SimpleQueue()
         self._stream = stream or sys.stdin
-        threading.Thread(target=self._read, name="trials-marks", daemon=True).start()
+        self.thread = threading.Thread(target=self._read, name="trials-marks", daemon=True)
+        self.thread.start()
 
     def lines(self) -> list[str]:
         out = []
@@ -48,5 +49,8 @@ class LineReader:
         return out
 
     def _read(self) -> None:
-        for line in self._stream:
-            self._lines.put(line)
+        try:
+            for line in self._stream:
+                self._lines.put(line)
+        except (OSError, ValueError):  # no terminal (a daemon, a test's captured stdin): no marks
+            return

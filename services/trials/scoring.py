@@ -41,7 +41,7 @@ class Region:
         """The point is above the region (or beyond the partition)."""
         x, y = position_m[0], position_m[1]
         inside = self.lower_xy_m[0] <= x <= self.upper_xy_m[0] and self.lower_xy_m[1] <= y <= self.upper_xy_m[1]
-        return inside and y < self.far_y_m
+        return bool(inside and y < self.far_y_m)
 
 
 @dataclass(frozen=True)
