@@ -7,10 +7,6 @@
 # bridge. To spread the rig over a lab's machines, give every host the same URL with ttl=1:
 #
 #     LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=1' docker compose up
-#
-# Services that later issues add, each `command: ["ait", "run", NAME]` with a heartbeat
-# healthcheck like monitor's:
-#   trials      the experimenter: scenes, instructions, scores
 
 name: ait-rig
 
@@ -154,6 +150,20 @@ services:
     command: ["ait", "run", "sim_objects"]
     healthcheck:
       test: ["CMD", "ait", "health", "sim_objects", "--timeout-s", "3"]
+      interval: 10s
+      timeout: 5s
+      start_period: 5s
+      retries: 3
+
+  trials:
+    <<: *service
+    # the experimenter: ARAT (--set object=cube_25mm|cube_50mm|cube_75mm|cube_100mm|ball_75mm),
+    # --set protocol=box_and_blocks or multi_object; mode=ait|dc only labels TRIAL_EVENT. Its resets
+    # put the arm at the emulator's start pose: the paper starts from neutral (emulator --set
+    # start_pose=neutral). On hardware: --set marks=true, with stdin_open: true, and type the marks
+    command: ["ait", "run", "trials"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "trials", "--timeout-s", "3"]
       interval: 10s
       timeout: 5s
       start_period: 5s
