@@ -69,12 +69,6 @@ def near_side(plan: TrialPlan, layout: Layout, rng: np.random.Generator) -> Plac
     return Placement(plan.target, scene.placement(plan.target).type_name, (x, y, plan.rest_height_m), UPRIGHT)
 
 
-def release_area_m(plan: TrialPlan, height_m: float = 0.3) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """The box above the ARAT platform, for the assist's release_area_lower_m / _upper_m."""
-    region = plan.region
-    return (*region.lower_xy_m, region.top_z_m), (*region.upper_xy_m, region.top_z_m + height_m)
-
-
 def multi_object_blocks() -> tuple[str, ...]:
     return tuple(p.name for p in load_scene("multi_object").instances if p.type_name != "table")
 
