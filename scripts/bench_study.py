@@ -3,13 +3,13 @@
 with the vision pipeline (camera + perception), and where the time goes, per service.
 
 The rig is composed as ``ait study`` composes it (:func:`ait.study.runner.compose`) with the study's
-recorder on the bus. The experimenter is the ``trials`` service when it is registered; otherwise a
-stand-in that only instructs the transport (the trial then runs the full two minutes, the worst
-case). Per service: its handlers (decode, validation, handler) and its periodic tasks; "bus and
-recorder" is the rest.
+recorder on the bus and the ``trials`` service as the experimenter. Per service: its handlers
+(decode, validation, handler) and its periodic tasks; the study's recorder (its tap) apart; "bus
+and lockstep" is the rest.
 
-The trial runs until the experimenter ends it (at the latest the 2-minute limit); the ratio of
-virtual to wall time is the figure to compare with real time.
+The trial runs until the experimenter ends it (at the latest at its 2-minute limit); the ratio of
+virtual to wall time is the figure to compare with real time, and a full 2-minute trial's wall time
+is 120 s over it.
 
 Usage: python scripts/bench_study.py [--seconds 120] [--modes ait,dc] [--object cube_50mm] [--skip-vision]
 """
@@ -18,46 +18,13 @@ import argparse
 import tempfile
 import time
 from collections import defaultdict
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from itertools import product
 from pathlib import Path
 
-from ait import msgs
-from ait.runtime import Lockstep, Periodic, Service, param
-from ait.services import REGISTRY
+from ait.runtime import Lockstep
 from ait.study.recorder import CHANNEL_REGEX, Recorder
 from ait.study.runner import StudyConfig, compose, decoder_file, trials_service
-
-DESTINATION_M = (0.5, -0.5, 0.25)  # above the ARAT platform
-
-
-@dataclass(frozen=True)
-class InstructParams:
-    object: str = param("cube_50mm", "the object to carry")
-
-
-class Instruct(Service):
-    """Bench-only stand-in when no trials service exists: one TRANSPORT instruction, no scoring."""
-
-    name = "bench_instruct"
-    Params = InstructParams
-    outputs = ("TASK",)
-    periodic = (Periodic("tick", hz=1.0),)
-
-    def start(self, now: int) -> None:
-        self.sent = False
-
-    def tick(self, now: int, dt: float) -> None:
-        if not self.sent:
-            task = msgs.task_t()
-            task.utime, task.action, task.object = now, msgs.task_t.ACTION_TRANSPORT, self.params.object
-            task.destination = list(DESTINATION_M)
-            self.ctx.publish("TASK", task)
-            self.sent = True
-
-
-def instruct(protocol, obj, mode, trials, time_limit_s):
-    return Instruct, InstructParams(object=obj)
 
 
 def timed(spent: dict, key: str, fn):
@@ -74,12 +41,11 @@ def one_trial(config: StudyConfig, obj: str, mode: str, seconds: float,
               decoder_path: Path) -> tuple[float, float, float, dict]:
     """(set-up s, run s, virtual s, per-service s) of one trial, ``seconds`` virtual at most."""
     spent: dict[str, float] = defaultdict(float)
-    experimenter = trials_service if "trials" in REGISTRY else instruct
     started = time.perf_counter()
     recorder = Recorder()
     with Lockstep(seed=config.seed) as sim:
         sim.tap(CHANNEL_REGEX, timed(spent, "(study recorder)", recorder.on_message))
-        compose(sim, config, obj, mode, decoder_path, experimenter)
+        compose(sim, config, obj, mode, decoder_path, trials_service)
         for host in sim.hosts:  # before start(), which queues the timers
             host.deliver = timed(spent, host.name, host.deliver)
             host.timers[:] = [replace(timer, fire=timed(spent, host.name, timer.fire)) for timer in host.timers]
@@ -101,7 +67,6 @@ def main() -> None:
     parser.add_argument("--object", default="cube_50mm")
     parser.add_argument("--skip-vision", action="store_true")
     args = parser.parse_args()
-    print(f"experimenter: {'trials service' if 'trials' in REGISTRY else 'instruction-only stand-in'}")
     with tempfile.TemporaryDirectory() as folder:
         for vision, mode in product((False,) if args.skip_vision else (False, True), args.modes.split(",")):
             config = StudyConfig("arat", 1, (mode,), 1, 0, (args.object,), vision, args.seconds)
@@ -109,7 +74,8 @@ def main() -> None:
             set_up_s, run_s, virtual_s, spent = one_trial(config, args.object, mode, args.seconds, decoder_path)
             label = "vision (camera + perception)" if vision else "ground truth (sim_objects)"
             print(f"\n{label}, {mode}: {virtual_s:.1f} s virtual in {run_s:.1f} s wall "
-                  f"({virtual_s / run_s:.2f}x real time), set-up {set_up_s:.1f} s")
+                  f"({virtual_s / run_s:.2f}x real time: a 2-minute trial in {120 * run_s / virtual_s:.0f} s), "
+                  f"set-up {set_up_s:.1f} s")
             for name, seconds in sorted(spent.items(), key=lambda item: -item[1]):
                 print(f"  {name:24s} {seconds:7.2f} s  {100 * seconds / run_s:5.1f} %")
 

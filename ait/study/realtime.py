@@ -14,7 +14,7 @@ import time
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm
 from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
-from ait.study.runner import DEFAULT_TIME_LIMIT_S, SLACK_PER_TRIAL_S, StudyConfig, scored
+from ait.study.runner import DEFAULT_TIME_LIMIT_S, SLACK_PER_TRIAL_S, StudyConfig, assist_params, scored
 
 
 def trials_command(config: StudyConfig, obj: str, mode: str) -> list[str]:
@@ -33,10 +33,13 @@ def run_realtime_block(config: StudyConfig, obj: str, mode: str, url: str | None
     recorder = Recorder()
     lc.subscribe(CHANNEL_REGEX, lambda channel, data: recorder.on_message(channel, data, wall_utime()))
     command = trials_command(config, obj, mode)
-    print(f"study: the rig's assist must run in mode {mode} (ait rig up, with assist's --set mode={mode}); "
-          f"{'starting' if start_trials else 'start the experimenter with'}: {shlex.join(command)}",
-          file=sys.stderr)
-    experimenter = subprocess.Popen(command) if start_trials else None
+    assist = assist_params(config.protocol, obj, mode)
+    print(f"study: the rig's emulator must start at the neutral pose (--set start_pose=neutral) and its assist "
+          f"run as `ait run assist --set mode={mode} --set release_area_lower_m={list(assist.release_area_lower_m)} "
+          f"--set release_area_upper_m={list(assist.release_area_upper_m)}`; "
+          f"{'starting' if start_trials else 'start the experimenter with'}: {shlex.join(command)}", file=sys.stderr)
+    # the same command through this interpreter, so the experimenter runs in this environment
+    experimenter = subprocess.Popen([sys.executable, "-m", "ait.cli", *command[1:]]) if start_trials else None
     started = time.monotonic()
     deadline = started + config.trials * ((config.time_limit_s or DEFAULT_TIME_LIMIT_S) + SLACK_PER_TRIAL_S)
     try:

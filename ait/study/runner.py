@@ -97,15 +97,19 @@ def block_seed(seed: int, protocol: str, obj: str, mode: str) -> int:
     return int(np.random.SeedSequence(seed, spawn_key=(key,)).generate_state(1)[0])
 
 
+def assist_params(protocol: str, obj: str, mode: str) -> AssistParams:
+    """The block's mode, and the release area over the protocol's platform (ARAT)."""
+    lower, upper = release_area_m(PROTOCOLS[protocol], obj)
+    return AssistParams(mode=mode, release_area_lower_m=lower, release_area_upper_m=upper)
+
+
 def compose(sim: Lockstep, config: StudyConfig, obj: str, mode: str, decoder_path: Path,
             experimenter: Experimenter) -> tuple[type, object]:
     """Adds the block's services to ``sim``; returns the experimenter's class and params."""
-    protocol = PROTOCOLS[config.protocol]
-    scene = load_scene(protocol.scene(obj))
-    lower, upper = release_area_m(protocol, obj)
+    scene = load_scene(PROTOCOLS[config.protocol].scene(obj))
     sim.add(load("emulator"), EmulatorParams(scene=scene.name, start_pose=scene.robot_start))
     sim.add(load("servo"), ServoParams())
-    sim.add(load("assist"), AssistParams(mode=mode, release_area_lower_m=lower, release_area_upper_m=upper))
+    sim.add(load("assist"), assist_params(config.protocol, obj, mode))
     if config.vision:
         sim.add(load("camera"))
         sim.add(load("perception"))

@@ -75,3 +75,14 @@ def test_a_short_arat_study_with_the_trials_service(tmp_path, capsys):
     assert "| Subject 1 | cube_50mm |" in printed and "cannot rate difficulty" in printed
     assert (out / "trajectories_cube_50mm.png").exists()
     assert (out / "decoder_subject_1_seed0.npz").exists(), "calibrated on first use, kept beside the results"
+
+
+def test_realtime_takes_one_mode_and_starts_the_trials_service_with_the_blocks_parameters(capsys):
+    from ait.study.realtime import trials_command
+
+    assert main(["study", "arat", "--realtime", "--modes", "ait,dc"]) == 2
+    assert "give one mode" in capsys.readouterr().err
+    config = StudyConfig("box_and_blocks", 1, ("dc",), trials=2, time_limit_s=60.0)
+    assert trials_command(config, "block", "dc") == [
+        "ait", "run", "trials", "--set", "protocol=box_and_blocks", "--set", "object=block", "--set", "mode=dc",
+        "--set", "trials=2", "--set", "time_limit_s=60"]
