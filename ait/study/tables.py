@@ -19,7 +19,7 @@ def summary_table(records: list[dict]) -> str:
         return ""
     protocol = records[0]["protocol"]
     table = box_and_blocks_table if protocol == "box_and_blocks" else object_table
-    return f"{table(records)}\n\n_{EFFORT_NOTE}._\n"
+    return f"{table(records)}\n\n{endings(records)}\n\n_{EFFORT_NOTE}._\n"
 
 
 def object_table(records: list[dict]) -> str:
@@ -60,6 +60,19 @@ def box_and_blocks_table(records: list[dict]) -> str:
                     + [f"**{_mean_or_dash([r['transfers'] for r in trials])}**" for trials in per_mode]
                     + [f"**{effort(trials)}**" for trials in per_mode])
     return markdown(header, rows)
+
+
+def endings(records: list[dict]) -> str:
+    """How the trials of each mode ended, with the experimenter's reasons for failures: a success rate
+    alone does not say whether the subject or the rig failed."""
+    lines = []
+    for mode in _ordered(record["mode"] for record in records):
+        mine = _of_mode(records, mode)
+        counts = ", ".join(f"{sum(r['outcome'] == outcome for r in mine)} {outcome.lower()}"
+                           for outcome in _ordered(r["outcome"] for r in mine))
+        reasons = "; ".join(r["detail"] for r in mine if r["outcome"] == "FAILURE" and r["detail"])
+        lines.append(f"- {MODE_LABELS.get(mode, mode)}: {counts}" + (f" (failures: {reasons})" if reasons else ""))
+    return "Endings:\n" + "\n".join(lines)
 
 
 # --- one cell each ----------------------------------------------------------------------------------

@@ -4,9 +4,9 @@ from ait.study.tables import box_and_blocks_table, object_table, summary_table
 
 
 def record(mode, success, completion=None, grasp=None, drops=0, transfers=0, obj="cube_50mm",
-           protocol="arat", path=1.0, submovements=10):
+           protocol="arat", path=1.0, submovements=10, outcome=None, detail=""):
     return {"protocol": protocol, "subject": 1, "mode": mode, "object": obj, "trial": 0, "seed": 0,
-            "success": success, "completion_s": completion, "first_grasp_s": grasp, "drops": drops,
+            "outcome": outcome or ("SUCCESS" if success else "TIMEOUT"), "detail": detail, "success": success, "completion_s": completion, "first_grasp_s": grasp, "drops": drops,
             "transfers": transfers, "path_length_m": path, "submovements": submovements}
 
 
@@ -39,6 +39,12 @@ def test_multi_object_totals_successes_over_both_blocks():
     table = rows(object_table(records))
     assert [row[1] for row in table] == ["block_yellow", "block_wood", "**all**"]
     assert table[-1][2] == "**32/36 (89 %)**"
+
+
+def test_summary_says_how_the_trials_ended_and_why_they_failed():
+    records = [record("ait", True, 9.0), record("ait", False, outcome="FAILURE", detail="out of reach"),
+               record("dc", False)]
+    assert "- AIT: 1 success, 1 failure (failures: out of reach)\n- DC: 1 timeout" in summary_table(records)
 
 
 def test_summary_says_what_the_effort_proxy_is():
