@@ -104,8 +104,8 @@ def assist_params(protocol: str, obj: str, mode: str) -> AssistParams:
 
 
 def compose(sim: Lockstep, config: StudyConfig, obj: str, mode: str, decoder_path: Path,
-            experimenter: Experimenter) -> tuple[type, object]:
-    """Adds the block's services to ``sim``; returns the experimenter's class and params."""
+            experimenter: Experimenter):
+    """Adds the block's services to ``sim``; returns the experimenter's params."""
     scene = load_scene(PROTOCOLS[config.protocol].scene(obj))
     sim.add(load("emulator"), EmulatorParams(scene=scene.name, start_pose=scene.robot_start))
     sim.add(load("servo"), ServoParams())
@@ -120,7 +120,7 @@ def compose(sim: Lockstep, config: StudyConfig, obj: str, mode: str, decoder_pat
     sim.add(load("decoder"), DecoderParams(decoder_path=str(decoder_path), expected_channels=profile.n_channels))
     service_cls, params = experimenter(config.protocol, obj, mode, config.trials, config.time_limit_s)
     sim.add(service_cls, params)
-    return service_cls, params
+    return params
 
 
 def run_block(config: StudyConfig, obj: str, mode: str, decoder_path: Path,
@@ -132,11 +132,14 @@ def run_block(config: StudyConfig, obj: str, mode: str, decoder_path: Path,
     seed = block_seed(config.seed, config.protocol, obj, mode)
     with Lockstep(seed=seed) as sim:
         sim.tap(CHANNEL_REGEX, recorder.on_message)
-        _, params = compose(sim, config, obj, mode, decoder_path, experimenter)
+        params = compose(sim, config, obj, mode, decoder_path, experimenter)
         limit_s = config.time_limit_s or getattr(params, "time_limit_s", DEFAULT_TIME_LIMIT_S)
         end = sim.now + round(config.trials * (limit_s + SLACK_PER_TRIAL_S) * 1e6)
         start = sim.now
-        done = lambda: recorder.ended >= config.trials  # noqa: E731
+
+        def done() -> bool:
+            return recorder.ended >= config.trials
+
         while sim.now < end and not done():
             sim.run_until(min(end, sim.now + round(CHUNK_S * 1e6)), stop_when=done)
             if on_progress:
