@@ -17,12 +17,13 @@ from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
 from ait.study.runner import DEFAULT_TIME_LIMIT_S, SLACK_PER_TRIAL_S, StudyConfig, assist_params, scored
 
 
-def trials_command(config: StudyConfig, obj: str, mode: str) -> list[str]:
-    """``ait run trials`` with the block's parameters."""
+def trials_command(config: StudyConfig, obj: str, mode: str, url: str | None = None) -> list[str]:
+    """``ait run trials`` with the block's parameters (on ``url``'s bus, when given)."""
     sets = [f"protocol={config.protocol}", f"object={obj}", f"mode={mode}", f"trials={config.trials}"]
     if config.time_limit_s is not None:
         sets.append(f"time_limit_s={config.time_limit_s:g}")
-    return ["ait", "run", "trials", *(arg for item in sets for arg in ("--set", item))]
+    return ["ait", "run", "trials", *(arg for item in sets for arg in ("--set", item)),
+            *(("--url", url) if url else ())]
 
 
 def run_realtime_block(config: StudyConfig, obj: str, mode: str, url: str | None = None,
@@ -32,7 +33,7 @@ def run_realtime_block(config: StudyConfig, obj: str, mode: str, url: str | None
     lc = open_lcm(url)
     recorder = Recorder()
     lc.subscribe(CHANNEL_REGEX, lambda channel, data: recorder.on_message(channel, data, wall_utime()))
-    command = trials_command(config, obj, mode)
+    command = trials_command(config, obj, mode, url)
     assist = assist_params(config.protocol, obj, mode)
     print(f"study: the rig's emulator must start at the neutral pose (--set start_pose=neutral) and its assist "
           f"run as `ait run assist --set mode={mode} --set release_area_lower_m={list(assist.release_area_lower_m)} "
