@@ -1,7 +1,7 @@
 """Per-trial records from what the experimenter reported (TRIAL_EVENT) and what the arm did.
 
 Plain functions of plain data, so the scoring can be checked against hand-computed values and reused
-for a lockstep study, a real-time one or a recorded log alike.
+for a lockstep study and a real-time one alike.
 
 A simulated subject cannot rate difficulty as the paper's subjects did; the effort it spent stands
 in for it: the end-effector's path length and its corrective sub-movements (peaks of the smoothed
