@@ -34,7 +34,7 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--url", help="--realtime: LCM URL (default: $LCM_DEFAULT_URL or the rig's)")
     parser.add_argument("--decoder", type=Path, help="decoder file to use (default: calibrated for the subject "
                                                      "and seed on first use, kept in --out)")
-    parser.add_argument("--out", type=Path, help="folder for the results (default studies/PROTOCOL-sN-seedS)")
+    parser.add_argument("--out", type=Path, help="folder for the results (default results/PROTOCOL-sN-seedS, git-ignored)")
     parser.add_argument("--time-limit-s", type=float, help="per trial (default: the trials service's)")
     parser.set_defaults(func=study_command)
 
@@ -60,7 +60,7 @@ def study_command(args) -> int:
         return 2
     config = StudyConfig(args.protocol, args.subject, modes, args.trials, args.seed, objects, args.vision,
                          args.time_limit_s)
-    out = args.out or Path("studies") / f"{args.protocol}-s{args.subject}-seed{args.seed}"
+    out = args.out or Path("results") / f"{args.protocol}-s{args.subject}-seed{args.seed}"
     progress = Progress(args.trials * len(modes) * len(config.object_names))
     try:
         result = (_realtime(config, args, progress) if args.realtime else
