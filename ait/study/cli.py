@@ -34,7 +34,8 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--url", help="--realtime: LCM URL (default: $LCM_DEFAULT_URL or the rig's)")
     parser.add_argument("--decoder", type=Path, help="decoder file to use (default: calibrated for the subject "
                                                      "and seed on first use, kept in --out)")
-    parser.add_argument("--out", type=Path, help="folder for the results (default results/PROTOCOL-sN-seedS, git-ignored)")
+    parser.add_argument("--out", type=Path,
+                        help="folder for the results (default results/PROTOCOL-sN-seedS, git-ignored)")
     parser.add_argument("--time-limit-s", type=float, help="per trial (default: the trials service's)")
     parser.set_defaults(func=study_command)
 
