@@ -6,7 +6,8 @@ from ait.study.tables import box_and_blocks_table, object_table, summary_table
 def record(mode, success, completion=None, grasp=None, drops=0, transfers=0, obj="cube_50mm",
            protocol="arat", path=1.0, submovements=10, outcome=None, detail=""):
     return {"protocol": protocol, "subject": 1, "mode": mode, "object": obj, "trial": 0, "seed": 0,
-            "outcome": outcome or ("SUCCESS" if success else "TIMEOUT"), "detail": detail, "success": success, "completion_s": completion, "first_grasp_s": grasp, "drops": drops,
+            "outcome": outcome or ("SUCCESS" if success else "TIMEOUT"), "detail": detail,
+            "success": success, "completion_s": completion, "first_grasp_s": grasp, "drops": drops,
             "transfers": transfers, "path_length_m": path, "submovements": submovements}
 
 
