@@ -1,7 +1,7 @@
 # Shared by the ARAT wooden cubes; each size adds its geometry, its mass and the preshape and squeeze
-# that suit it. The frame is the cube's centre, so one set of grasps serves every size: top-down, and
-# a pinch from the side (F1 facing F2, F3 above), each from all four sides, since perception cannot
-# tell the faces of a cube apart.
+# that suit it. The frame is the cube's centre, so one set of grasps serves every size: top-down,
+# from all four sides, since perception cannot tell the faces of a cube apart. No side grasps: with
+# the palm turned sideways at a cube's middle (1 to 5 cm up), the lower fingers would meet the table.
 center_of_mass_m: [0.0, 0.0, 0.0]
 friction: {lateral: 0.5, rolling: 0.001, spinning: 0.001}
 restitution: 0.2
@@ -20,10 +20,5 @@ grasps:
     yaw_copies: 4
     launch_distance_m: 0.15
     cone: {half_angle_rad: 0.5, radius_m: 0.05}  # a hand 5 cm off the grasp is still caught
-  - <<: *top
-    name: side
-    position_m: [0.0, 0.0, 0.0]
-    orientation: [0.5, 0.5, 0.5, 0.5]  # palm facing +x, F1 and F2 closing along y, F3 on top
-    approach: [1.0, 0.0, 0.0]
 compliance:
   grasp: {reference_force_n: [0.0, 0.0, 0.0], deadband_n: 4.0, gain_scale: 1.0}

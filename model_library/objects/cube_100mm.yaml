@@ -4,5 +4,4 @@ geometry:
   - {shape: box, size_m: [0.1, 0.1, 0.1]}
 mass_kg: 0.65
 grasps:
-  - {name: top, preshape: &preshape {f1_rad: 0.2, f2_rad: 0.2, f3_rad: 0.2, spread_rad: 0.0}, squeeze: 0.6}
-  - {name: side, preshape: {<<: *preshape, spread_rad: 3.1415926}, squeeze: 0.6}
+  - {name: top, preshape: {f1_rad: 0.2, f2_rad: 0.2, f3_rad: 0.2, spread_rad: 0.0}, squeeze: 0.6}

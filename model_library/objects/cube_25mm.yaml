@@ -4,5 +4,4 @@ geometry:
   - {shape: box, size_m: [0.025, 0.025, 0.025]}
 mass_kg: 0.01016
 grasps:
-  - {name: top, preshape: &preshape {f1_rad: 0.8, f2_rad: 0.8, f3_rad: 0.8, spread_rad: 0.0}, squeeze: 0.3}
-  - {name: side, preshape: {<<: *preshape, spread_rad: 3.1415926}, squeeze: 0.3}
+  - {name: top, preshape: {f1_rad: 0.8, f2_rad: 0.8, f3_rad: 0.8, spread_rad: 0.0}, squeeze: 0.3}

@@ -4,5 +4,4 @@ geometry:
   - {shape: box, size_m: [0.075, 0.075, 0.075]}
 mass_kg: 0.2742
 grasps:
-  - {name: top, preshape: &preshape {f1_rad: 0.4, f2_rad: 0.4, f3_rad: 0.4, spread_rad: 0.0}, squeeze: 0.5}
-  - {name: side, preshape: {<<: *preshape, spread_rad: 3.1415926}, squeeze: 0.5}
+  - {name: top, preshape: {f1_rad: 0.4, f2_rad: 0.4, f3_rad: 0.4, spread_rad: 0.0}, squeeze: 0.5}

@@ -29,7 +29,10 @@ class ServoParams:
     workspace_return_per_s: float = param(5.0, "speed back into the box per m outside it")
     refuse_outside_m: float = param(0.05, "a pose target farther than this outside the box is refused")
     joint_margin_rad: float = param(0.08, "the reference stops this far inside the joint position limits")
-    velocity_fraction: float = param(0.8, "joint speeds are scaled to stay below this share of the hardware limits")
+    velocity_fractions: Joints = param(
+        (0.8, 0.8, 0.8, 0.8, 0.5, 0.5, 0.5),
+        "joint speeds are scaled to stay below these shares of the hardware limits; the wrist's light "
+        "links overshoot their reference most, by up to a quarter at speed")
     acceleration_limits_rad_s2: Joints = param((2.0, 2.0, 4.0, 4.0, 8.0, 8.0, 8.0), "joint acceleration limits")
     # joint control
     velocity_gains_n_m_s: Joints = param(

@@ -53,7 +53,7 @@ class Servo(Service):
         self.box = (np.array(p.workspace_lower_m), np.array(p.workspace_upper_m))
         self.joint_range = (arm.position_limits_rad[:, 0] + p.joint_margin_rad,
                             arm.position_limits_rad[:, 1] - p.joint_margin_rad)
-        self.speed_limits = p.velocity_fraction * arm.velocity_limits_rad_s
+        self.speed_limits = np.array(p.velocity_fractions) * arm.velocity_limits_rad_s
         self.accel_limits = np.array(p.acceleration_limits_rad_s2)
         self.gains = (Gains(p.pose_gain_per_s, p.leash_m), Gains(p.pose_gain_per_s, p.leash_rad))
         self.profile = find_profile(p.default_profile)

@@ -52,4 +52,4 @@ def test_a_derived_file_overrides_single_fields_of_its_base(library):
         """)
     cube, waxed = load_object("cube_50mm"), load_object("cube_50mm_slippery")
     assert (waxed.friction.lateral, waxed.friction.rolling) == (0.1, cube.friction.rolling)
-    assert waxed.grasp("top_90").squeeze == 0.9 and waxed.grasp("side_90") == cube.grasp("side_90")
+    assert waxed.grasp("top_90").squeeze == 0.9 and waxed.grasp("top_0").preshape == cube.grasp("top_0").preshape

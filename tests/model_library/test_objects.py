@@ -72,9 +72,7 @@ def test_grasps_close_on_the_object_and_launch_from_outside_it(type_name):
 def test_a_cubes_grasps_come_from_every_side_since_its_faces_look_alike():
     cube = load_object("cube_50mm")
     approaches = {grasp.name: tuple(np.round(grasp.approach, 6) + 0.0) for grasp in cube.grasps}
-    assert approaches == {
-        "top_0": (0, 0, -1), "top_90": (0, 0, -1), "top_180": (0, 0, -1), "top_270": (0, 0, -1),
-        "side_0": (1, 0, 0), "side_90": (0, 1, 0), "side_180": (-1, 0, 0), "side_270": (0, -1, 0)}
+    assert approaches == {"top_0": (0, 0, -1), "top_90": (0, 0, -1), "top_180": (0, 0, -1), "top_270": (0, 0, -1)}
     quarter_turn = Rotation.from_euler("z", cube.symmetry.yaw_period_rad)
     turned = quarter_turn * Rotation.from_quat(cube.grasp("top_0").orientation)
     assert turned.approx_equal(Rotation.from_quat(cube.grasp("top_90").orientation), atol=1e-6)
@@ -84,7 +82,6 @@ def test_sizes_share_the_cube_grasps_and_add_their_own_preshape():
     small, large = load_object("cube_25mm"), load_object("cube_100mm")
     assert [g.orientation for g in small.grasps] == [g.orientation for g in large.grasps]
     assert small.grasp("top_0").preshape.f1_rad > large.grasp("top_0").preshape.f1_rad  # closes further
-    assert small.grasp("side_0").preshape.spread_rad == pytest.approx(math.pi)
 
 
 def test_the_yellow_block_is_the_wooden_one_painted():
@@ -167,13 +164,13 @@ def test_a_bad_object_file_is_refused_with_file_field_and_reason(library, type_n
 
 
 def test_a_fault_in_a_shared_part_is_blamed_on_the_shared_file(library):
-    shared = library.edit("objects", "_cube", lambda d: d["grasps"][1].update(approach=[0, 1, 0]))
-    assert_refused(lambda: load_object("cube_50mm"), shared, "grasps[1].approach", "grasp frame's z axis")
+    shared = library.edit("objects", "_cube", lambda d: d["grasps"][0].update(approach=[0, 1, 0]))
+    assert_refused(lambda: load_object("cube_50mm"), shared, "grasps[0].approach", "grasp frame's z axis")
 
 
 def test_a_field_missing_after_extends_is_blamed_on_the_file_that_lacks_it(library):
-    path = library.edit("objects", "cube_50mm", lambda d: d["grasps"][1].pop("preshape"))
-    assert_refused(lambda: load_object("cube_50mm"), path, "grasps[1].preshape", "missing")
+    path = library.edit("objects", "cube_50mm", lambda d: d["grasps"][0].pop("preshape"))
+    assert_refused(lambda: load_object("cube_50mm"), path, "grasps[0].preshape", "missing")
 
 
 def test_an_unknown_type_is_refused_with_the_known_ones(library):

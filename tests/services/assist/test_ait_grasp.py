@@ -74,13 +74,14 @@ SEEDS = range(1, 6)
 
 @pytest.mark.slow
 def test_ait_grasps_the_roughly_pointed_at_cube_and_direct_control_does_not():
-    """Five users (seeds) each way: most grasp and lift the cube under AIT, hardly any in direct control."""
+    """Five users (seeds) each way: most grasp and lift the cube under AIT (all five when written),
+    hardly any in direct control (one)."""
     ait = [reach_grasp_lift("ait", seed) for seed in SEEDS]
     dc = [reach_grasp_lift("dc", seed)[0] for seed in SEEDS]
     lifted_ait = [lifted > 0.1 for lifted, _ in ait]
     lifted_dc = [lifted > 0.1 for lifted in dc]
     print(f"lifted under AIT {lifted_ait}, in direct control {lifted_dc}")
-    assert sum(lifted_ait) >= 3 and sum(lifted_dc) <= 1
+    assert sum(lifted_ait) >= 4 and sum(lifted_dc) <= 1
     for (lifted, statuses), ok in zip(ait, lifted_ait):
         if ok:  # the assistance did it: preshaped, took over near the grasp, squeezed
             states = {s.hand_assist for s in statuses}

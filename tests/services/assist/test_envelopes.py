@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from ait.model_library.objects import load_object
 from ait.services.assist.envelopes import (CostGains, Envelope, grasp_cost, in_envelope, progress, ranked,
@@ -63,5 +64,6 @@ def test_envelopes_follow_the_object_pose():
     envelopes = {e.name: e for e in world_envelopes(cube.grasps, (0.6, 0.1, 0.025), YAW_90)}
     np.testing.assert_allclose(envelopes["top_0"].grasp_m, [0.6, 0.1, 0.055], atol=1e-12)  # 3 cm above the centre
     np.testing.assert_allclose(envelopes["top_0"].launch_m, [0.6, 0.1, 0.205], atol=1e-12)
-    # the side grasp approaches along the object's x, which the yaw turns onto the world's y
-    np.testing.assert_allclose(envelopes["side_0"].launch_m, [0.6, -0.05, 0.025], atol=1e-12)
+    # the grasp frame turns with the object: top_0's palm-down frame, yawed 90 degrees
+    turned = (Rotation.from_quat(YAW_90) * Rotation.from_quat(cube.grasp("top_0").orientation)).as_quat()
+    assert abs(np.dot(envelopes["top_0"].orientation_xyzw, turned)) == pytest.approx(1.0)
