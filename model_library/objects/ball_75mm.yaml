@@ -9,8 +9,7 @@ rgba: [0.55, 0.33, 0.18, 1.0]
 fixed: false
 symmetry: {yaw_period_rad: 0.0, any_face_up: true}
 grasps:
-  - &top
-    name: top
+  - name: top  # no side grasp: palm sideways at the ball's middle, the lower fingers meet the table
     position_m: [0.0, 0.0, 0.0]
     orientation: [1.0, 0.0, 0.0, 0.0]  # palm down
     approach: [0.0, 0.0, -1.0]
@@ -19,10 +18,5 @@ grasps:
     cone: {half_angle_rad: 0.5, radius_m: 0.025}
     preshape: {f1_rad: 0.4, f2_rad: 0.4, f3_rad: 0.4, spread_rad: 1.0471976}  # fingers 120 degrees apart
     squeeze: 0.5
-  - <<: *top
-    name: side
-    orientation: [0.5, 0.5, 0.5, 0.5]  # palm facing +x, F3 on top
-    approach: [1.0, 0.0, 0.0]
-    yaw_copies: 8
 compliance:
   grasp: {reference_force_n: [0.0, 0.0, 0.0], deadband_n: 3.0, gain_scale: 1.0}
