@@ -2,7 +2,7 @@
 """Measures the assistance's step on this machine and prints the figures.
 
 The assist service's USER_COMMAND handler in AIT mode (forward kinematics, goal posterior, capture
-envelopes, arbitration, hand assistance, building SERVO_TARGET and ASSIST_STATUS), with 10 cubes
+envelopes, arbitration, hand assistance, building SERVO_TARGET and ASSIST_STATUS), with 10 cans
 of 8 grasps each on the table and the hand sweeping over them; p50 / p99 / max (target p99 < 1 ms).
 The reach of an object's grasps (batched IK) is solved once per object pose: its first solve is
 reported apart, since it falls on the cycle an object is first seen or has moved.
@@ -17,11 +17,13 @@ import time
 import numpy as np
 
 from ait import msgs
+from ait.model_library.objects import load_object
 from ait.runtime import Lockstep
 from ait.services.assist import Assist
 from ait.services.assist.service import AssistParams
 
 N_OBJECTS = 10
+OBJECT_TYPE = "soda_can"  # 8 grasps: from every 45 degrees round it
 COMMAND_PERIOD_S = 0.02
 
 
@@ -39,9 +41,9 @@ def objects(now: int) -> msgs.objects_t:
     out.utime = out.frame_utime = now
     for i in range(N_OBJECTS):
         obj = msgs.detected_object_t()
-        obj.track_id, obj.type, obj.score, obj.last_seen_utime = i, "cube_75mm", 1.0, now
+        obj.track_id, obj.type, obj.score, obj.last_seen_utime = i, OBJECT_TYPE, 1.0, now
         angle = math.pi * (i / (N_OBJECTS - 1) - 0.5)
-        obj.position = [0.35 + 0.25 * math.cos(angle), 0.35 * math.sin(angle), 0.0375]
+        obj.position = [0.35 + 0.25 * math.cos(angle), 0.35 * math.sin(angle), 0.06]
         obj.orientation = [0.0, 0.0, math.sin(0.1 * i), math.cos(0.1 * i)]
         out.objects.append(obj)
     out.num_objects = N_OBJECTS
@@ -83,7 +85,8 @@ def main() -> None:
     durations = measure(args.cycles)
     first, steady = durations[:N_OBJECTS + 1], durations[N_OBJECTS + 1:]
     p50, p99 = np.percentile(steady, [50, 99])
-    print(f"assist step, AIT, {N_OBJECTS} objects x 8 grasps, {len(steady)} cycles: p50 {p50:.3f} ms, "
+    grasps = len(load_object(OBJECT_TYPE).grasps)
+    print(f"assist step, AIT, {N_OBJECTS} objects x {grasps} grasps, {len(steady)} cycles: p50 {p50:.3f} ms, "
           f"p99 {p99:.3f} ms, max {steady.max():.3f} ms (target p99 < 1 ms)")
     print(f"first cycles (reach of G*'s grasps solved once per object): max {first.max():.3f} ms")
 
