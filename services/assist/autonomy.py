@@ -48,8 +48,8 @@ class AutonomyParams:
     ik: IkParams = IkParams()
     breakaway: BreakAwayParams = BreakAwayParams()
     hand: HandAssistParams = HandAssistParams()
-    # (lower, upper) corners of the world box above a release area: there a held object is let go
-    # of on a plain open signal, the hand held steady meanwhile; None: no release area
+    # (lower, upper) corners of the world box above a release area: there a plain open signal
+    # holds the hand still and lets the held object go; None: no release area
     release_area_m: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
 
 
@@ -89,8 +89,8 @@ class Autonomy:
         hand_xyzw = quaternions.from_matrix(hand2world[:3, :3])
         if self.start_m is None or self.hand.just_released:
             self.start_m = hand_m.copy()
-        if holding and self._over_release_area(hand_m):
-            return self._releasing(hand_m, velocity_m_s, grasp_velocity, hand_open, dt)
+        if holding and self._over_release_area(hand_m) and grasp_velocity < -self.params.hand.close_threshold:
+            return self._releasing(hand_m, grasp_velocity, hand_open, dt)
         goals = [] if holding or not objects else [o for o in objects if _grasps(o.type)]
         if not goals:
             return self._unassisted(grasp_velocity, holding, hand_open, dt)
@@ -117,14 +117,11 @@ class Autonomy:
         area = self.params.release_area_m
         return area is not None and bool(np.all(hand_m >= area[0]) and np.all(hand_m <= area[1]))
 
-    def _releasing(self, hand_m: np.ndarray, velocity_m_s: np.ndarray, grasp_velocity: float, hand_open: bool,
-                   dt: float) -> Decision:
-        """Above the release area: the position steadied (the user keeps alpha_min of it) and the
-        object let go of at the first open signal."""
-        alpha = self.params.alpha_min
-        position = hand_m + alpha * np.asarray(velocity_m_s) * self.params.user_lookahead_s
+    def _releasing(self, hand_m: np.ndarray, grasp_velocity: float, hand_open: bool, dt: float) -> Decision:
+        """Above the release area, once the user signals open: the hand held where it is and the
+        object let go of at once (until then the user moves it freely over the area)."""
         hand = self.hand.update(grasp_velocity, None, np.inf, True, hand_open, dt, quick_release=True)
-        return Decision(position, self.wrist_xyzw, hand, alpha=alpha)
+        return Decision(hand_m.copy(), self.wrist_xyzw, hand, alpha=0.0)
 
     def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float,
                     ids=(), probabilities=(), chosen: int = -1) -> Decision:

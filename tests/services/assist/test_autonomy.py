@@ -100,12 +100,15 @@ def test_pushing_away_for_long_enough_breaks_away_and_resets_the_start():
     assert all(broken[first:]) and all(d.alpha == 1.0 for d in decisions[first:])
 
 
-def test_above_the_release_area_the_hand_is_steadied_and_a_plain_open_signal_releases():
+def test_above_the_release_area_a_plain_open_signal_holds_the_hand_and_releases():
     area = ((0.4, -0.6, 0.1), (0.6, -0.4, 0.4))
-    assist = autonomy(release_area_m=area, alpha_min=0.2, user_lookahead_s=0.25)
+    assist = autonomy(release_area_m=area)
     decide(assist, (0.5, 0.0, 0.2), grasp=0.5, holding=True)  # squeezing
     outside = decide(assist, (0.5, 0.0, 0.2), grasp=-0.5, holding=True)
     assert outside.hand.state == msgs.assist_status_t.HAND_SQUEEZE, "elsewhere the release is low-passed"
+    moving = decide(assist, (0.5, -0.5, 0.2), velocity=(0.1, 0.0, 0.0), grasp=0.0, holding=True)
+    assert moving.position_m is None and moving.hand.state == msgs.assist_status_t.HAND_SQUEEZE, \
+        "over the area the user moves the held object freely"
     above = decide(assist, (0.5, -0.5, 0.2), velocity=(0.1, 0.0, 0.0), grasp=-0.5, holding=True)
     assert above.hand.state == msgs.assist_status_t.HAND_RELEASE
-    np.testing.assert_allclose(above.position_m, [0.5 + 0.2 * 0.1 * 0.25, -0.5, 0.2]), "steadied: alpha_min of the user"
+    np.testing.assert_allclose(above.position_m, [0.5, -0.5, 0.2]), "held where the user let go"
