@@ -14,9 +14,11 @@ import numpy as np
 from scipy.signal import find_peaks
 
 from ait import msgs
+from ait.services.trials.scoring import summarize
 
 EVENT_NAMES = {getattr(msgs.trial_event_t, name): name.removeprefix("EVENT_")
                for name in dir(msgs.trial_event_t) if name.startswith("EVENT_")}
+KINDS = {name: kind for kind, name in EVENT_NAMES.items()}
 ENDINGS = ("SUCCESS", "FAILURE", "TIMEOUT")
 UNFINISHED = "UNFINISHED"  # the study stopped waiting before the experimenter ended the trial
 EFFORT_NOTE = ("difficulty proxy: a simulated subject cannot rate difficulty; path_length_m (end-effector "
@@ -81,19 +83,20 @@ def count_submovements(t_s: np.ndarray, position_m: np.ndarray, *, smooth_s: flo
 
 def trial_record(events: list[TrialEvent], t_s: np.ndarray, position_m: np.ndarray, **identity) -> dict:
     """One trial's record: ``identity`` (protocol, subject, mode, object, trial, seed) first, then the
-    score from its events and the effort from its end-effector path (samples within the trial)."""
+    score from its events (the experimenter's own summary of them) and the effort from its
+    end-effector path (samples within the trial)."""
     start, last = events[0], events[-1]
-    outcome = last.event if last.event in ENDINGS else UNFINISHED
-    grasps = [event.elapsed_s for event in events if event.event == "GRASP"]
+    summary = summarize([(KINDS[e.event], e.elapsed_s, e.detail) for e in events if e.event in KINDS])
+    outcome = EVENT_NAMES[summary.outcome] if summary.outcome in EVENT_NAMES else UNFINISHED
     return {
         **identity,
         "outcome": outcome,
         "success": outcome == "SUCCESS",
-        "completion_s": last.elapsed_s if outcome == "SUCCESS" else None,
+        "completion_s": summary.completion_s,
         "duration_s": last.elapsed_s if outcome != UNFINISHED else (last.utime - start.utime) / 1e6,
-        "first_grasp_s": grasps[0] if grasps else None,
-        "drops": sum(event.event == "DROP" for event in events),
-        "transfers": sum(event.event == "TRANSFER" for event in events),
+        "first_grasp_s": summary.first_grasp_s,
+        "drops": summary.drops,
+        "transfers": summary.transfers,
         "path_length_m": round(path_length_m(position_m), 4),
         "submovements": count_submovements(t_s, position_m),
         "detail": last.detail,
