@@ -44,7 +44,10 @@ class AutonomyParams:
     slope: float = 6.0  # a of the arbitration sigmoid: alpha 0.5 at t = 0.23, 0.83 at t = 0.5
     alpha_min: float = 0.2  # the user's least share of control
     user_lookahead_s: float = 0.25  # U = E + v_u x this: the inverse of the servo's pose gain
-    replan_m: float = 0.01  # an object moved this far has its grasps' reach checked again
+    # an object moved this far has its grasps' reach checked again: beyond the scatter of its reported
+    # position (a 5 mm noise per axis puts two reports of a still object 1.2 cm apart), so the batched
+    # IK runs when the object moves, not at every report
+    replan_m: float = 0.03
     ik: IkParams = IkParams()
     breakaway: BreakAwayParams = BreakAwayParams()
     hand: HandAssistParams = HandAssistParams()
