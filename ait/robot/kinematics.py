@@ -16,28 +16,45 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ait.compiled import F, M, T3, T4, V, compiled
 from ait.robot.description import N_ARM_JOINTS, RobotDescription
 from ait.robot.inertia import combined, shapes_inertial
 from ait.robot.links import FLANGE_LINK, GRASP_LINK, carried_inertial, rest_transforms, robot_links
 from ait.robot.transforms import translation
 
 STANDARD_GRAVITY_M_S2 = 9.81
-_NEXT, _AFTER_NEXT = np.array([1, 2, 0]), np.array([2, 0, 1])  # the index arrays of a cross product, made once
 
 
 def link_frames(desc: RobotDescription, q) -> np.ndarray:
-    """``frame2world`` for DH frames 0..7, shape (8, 4, 4); for joint vectors (n, 7), shape (n, 8, 4, 4),
-    at about the cost of one (the servo needs the frames of its reference and of the arm at 500 Hz)."""
+    """``frame2world`` for DH frames 0..7, shape (8, 4, 4); for joint vectors (n, 7), shape (n, 8, 4, 4)
+    (the servo needs the frames of its reference and of the arm at 500 Hz)."""
     q = _joint_vectors(q)
     model = _model(desc)
-    angles = q.reshape(-1, N_ARM_JOINTS).T[..., None, None]  # (7, n, 1, 1): joints first, frames[i] a plain index
-    steps = np.cos(angles) * model.dh_cos + np.sin(angles) * model.dh_sin + model.dh_fixed
-    frames = np.empty((N_ARM_JOINTS + 1, angles.shape[1], 4, 4))
-    frames[0] = model.frame0
-    for i in range(N_ARM_JOINTS):
-        np.matmul(frames[i], steps[i], out=frames[i + 1])
-    frames = frames.swapaxes(0, 1)
+    frames = _dh_chain(q.reshape(-1, N_ARM_JOINTS), model.dh_cos, model.dh_sin, model.dh_fixed, model.frame0)
     return frames[0] if q.ndim == 1 else frames
+
+
+@compiled(T4(M, T3, T3, T3, M))
+def _dh_chain(q, dh_cos, dh_sin, dh_fixed, frame0):
+    """frame_{i+1} = frame_i (cos q_i dh_cos_i + sin q_i dh_sin_i + dh_fixed_i), in compiled loops: as numpy
+    calls on 4x4 matrices, the per-call cost was most of the servo's 500 Hz step."""
+    n = q.shape[0]
+    frames = np.empty((n, N_ARM_JOINTS + 1, 4, 4))
+    step = np.empty((4, 4))
+    for k in range(n):
+        frames[k, 0] = frame0
+        for i in range(N_ARM_JOINTS):
+            cos, sin = np.cos(q[k, i]), np.sin(q[k, i])
+            for r in range(4):
+                for c in range(4):
+                    step[r, c] = cos * dh_cos[i, r, c] + sin * dh_sin[i, r, c] + dh_fixed[i, r, c]
+            for r in range(4):
+                for c in range(4):
+                    total = 0.0
+                    for j in range(4):
+                        total += frames[k, i, r, j] * step[j, c]
+                    frames[k, i + 1, r, c] = total
+    return frames
 
 
 def flange_pose(desc: RobotDescription, q) -> np.ndarray:
@@ -73,15 +90,27 @@ def gravity_torques(desc: RobotDescription, q, g: float = STANDARD_GRAVITY_M_S2,
 
 def frames_gravity_torques(desc: RobotDescription, frames: np.ndarray, g: float = STANDARD_GRAVITY_M_S2,
                            payload_kg: float = 0.0) -> np.ndarray:
-    """``gravity_torques`` from the DH frames 0..7 (``link_frames``), for a controller that has them already.
+    """``gravity_torques`` from the DH frames 0..7 (``link_frames``), for a controller that has them already."""
+    model = _model(desc)
+    return _carried_gravity_torques(frames, model.first_moments, model.payload_moment, payload_kg, g)
 
-    Joint j carries every mass outboard of it, so its torque is the z component of
-    z_{j-1} x (first moment - carried mass * o_{j-1}), with the moments and masses summed from the tip.
-    """
-    carried = _model(desc).outboard_sums @ _first_moments(desc, frames, payload_kg)
-    axes = frames[:-1, :3, 2]
-    arms = carried[:, :3] - carried[:, 3:] * frames[:-1, :3, 3]
-    return g * (axes[:, 0] * arms[:, 1] - axes[:, 1] * arms[:, 0])
+
+@compiled(V(T3, M, M, F, F))
+def _carried_gravity_torques(frames, first_moments, payload_moment, payload_kg, g):
+    """Joint j carries every mass outboard of it, so its torque is the z component of
+    z_{j-1} x (first moment - carried mass * o_{j-1}), with the moments and masses summed from the tip
+    (compiled: the servo runs it at 500 Hz)."""
+    torques = np.empty(N_ARM_JOINTS)
+    moment_x = moment_y = mass = 0.0
+    for j in range(N_ARM_JOINTS - 1, -1, -1):
+        link, axis = frames[j + 1], frames[j]
+        m = first_moments[j] + payload_kg * payload_moment[j]  # m (com, 1) in link j's frame
+        moment_x += link[0, 0] * m[0] + link[0, 1] * m[1] + link[0, 2] * m[2] + link[0, 3] * m[3]
+        moment_y += link[1, 0] * m[0] + link[1, 1] * m[1] + link[1, 2] * m[2] + link[1, 3] * m[3]
+        mass += m[3]
+        arm_x, arm_y = moment_x - mass * axis[0, 3], moment_y - mass * axis[1, 3]
+        torques[j] = g * (axis[0, 2] * arm_y - axis[1, 2] * arm_x)
+    return torques
 
 
 def potential_energy(desc: RobotDescription, q, g: float = STANDARD_GRAVITY_M_S2,
@@ -95,9 +124,8 @@ class _Model:
     grasp2flange: np.ndarray  # (4, 4)
     first_moments: np.ndarray  # (7, 4): m_i (com_i, 1) kg m, kg in DH frame i; link 7 with the sensor and hand
     payload_moment: np.ndarray  # (7, 4): the same for 1 kg at the grasp frame (on link 7)
-    outboard_sums: np.ndarray  # (7, 7): row j sums links j..7, what joint j carries
     frame0: np.ndarray  # (4, 4): DH frame 0 in the world
-    # the standard DH transforms Rz(q) Tz(d) Tx(a) Rx(alpha) are cos q dh_cos + sin q dh_sin + dh_fixed, (7, 1, 4, 4)
+    # the standard DH transforms Rz(q) Tz(d) Tx(a) Rx(alpha) are cos q dh_cos + sin q dh_sin + dh_fixed, (7, 4, 4)
     dh_cos: np.ndarray
     dh_sin: np.ndarray
     dh_fixed: np.ndarray
@@ -110,12 +138,12 @@ def _model(desc: RobotDescription) -> _Model:
     inertials = [shapes_inertial(body.mass_kg, body.shapes) for body in desc.arm.links]
     inertials[-1] = combined([inertials[-1], carried_inertial(links, FLANGE_LINK)])
     a_m, alpha_rad, d_m = desc.arm.dh.T
-    dh_cos, dh_sin, dh_fixed = np.zeros((3, N_ARM_JOINTS, 1, 4, 4))
-    dh_cos[:, 0, 0, 0], dh_sin[:, 0, 1, 0] = 1.0, 1.0
-    dh_sin[:, 0, 0, 1], dh_cos[:, 0, 1, 1] = -np.cos(alpha_rad), np.cos(alpha_rad)
-    dh_sin[:, 0, 0, 2], dh_cos[:, 0, 1, 2] = np.sin(alpha_rad), -np.sin(alpha_rad)
-    dh_cos[:, 0, 0, 3], dh_sin[:, 0, 1, 3] = a_m, a_m
-    dh_fixed[:, 0, 2, 1], dh_fixed[:, 0, 2, 2], dh_fixed[:, 0, 2, 3], dh_fixed[:, 0, 3, 3] = (
+    dh_cos, dh_sin, dh_fixed = np.zeros((3, N_ARM_JOINTS, 4, 4))
+    dh_cos[:, 0, 0], dh_sin[:, 1, 0] = 1.0, 1.0
+    dh_sin[:, 0, 1], dh_cos[:, 1, 1] = -np.cos(alpha_rad), np.cos(alpha_rad)
+    dh_sin[:, 0, 2], dh_cos[:, 1, 2] = np.sin(alpha_rad), -np.sin(alpha_rad)
+    dh_cos[:, 0, 3], dh_sin[:, 1, 3] = a_m, a_m
+    dh_fixed[:, 2, 1], dh_fixed[:, 2, 2], dh_fixed[:, 2, 3], dh_fixed[:, 3, 3] = (
         np.sin(alpha_rad), np.cos(alpha_rad), d_m, 1.0)
     grasp2flange = rest_transforms(links, FLANGE_LINK)[GRASP_LINK]
     payload_moment = np.zeros((N_ARM_JOINTS, 4))
@@ -124,7 +152,6 @@ def _model(desc: RobotDescription) -> _Model:
         grasp2flange=grasp2flange,
         first_moments=np.array([inertial.mass_kg * np.append(inertial.com_m, 1.0) for inertial in inertials]),
         payload_moment=payload_moment,
-        outboard_sums=np.triu(np.ones((N_ARM_JOINTS, N_ARM_JOINTS))),
         frame0=translation((0.0, 0.0, desc.arm.j1_height_m)),
         dh_cos=dh_cos, dh_sin=dh_sin, dh_fixed=dh_fixed,
     )
@@ -138,12 +165,19 @@ def _first_moments(desc: RobotDescription, frames: np.ndarray, payload_kg: float
     return (frames[1:] @ moments[:, :, None])[:, :, 0]
 
 
+@compiled(M(T3, V))
 def point_jacobian(frames: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Geometric Jacobian (6, n) of a point fixed to link n, from DH frames 0..n (``link_frames(...)[:n + 1]``):
-    joint j turns about z of frame j-1. For a controller that has the frames already."""
-    axes, arms = frames[:-1, :3, 2].T, point[:, None] - frames[:-1, :3, 3].T
-    linear = axes[_NEXT] * arms[_AFTER_NEXT] - axes[_AFTER_NEXT] * arms[_NEXT]  # axes x arms; np.cross is slow
-    return np.concatenate((linear, axes))
+    joint j turns about z of frame j-1, so its column is (z x (point - o), z). For a controller that has
+    the frames already; compiled, as it runs at 500 Hz."""
+    n = frames.shape[0] - 1
+    jac = np.empty((6, n))
+    for j in range(n):
+        zx, zy, zz = frames[j, 0, 2], frames[j, 1, 2], frames[j, 2, 2]
+        ax, ay, az = point[0] - frames[j, 0, 3], point[1] - frames[j, 1, 3], point[2] - frames[j, 2, 3]
+        jac[0, j], jac[1, j], jac[2, j] = zy * az - zz * ay, zz * ax - zx * az, zx * ay - zy * ax
+        jac[3, j], jac[4, j], jac[5, j] = zx, zy, zz
+    return jac
 
 
 def _joint_vectors(q) -> np.ndarray:

@@ -15,6 +15,7 @@ import numpy as np
 
 from ait.model_library import load_object
 from ait.model_library.objects import ComplianceProfile, object_types
+from ait.services.servo.task_space import length
 
 
 def world_force(sensor_force: np.ndarray, flange_rotation: np.ndarray) -> np.ndarray:
@@ -26,7 +27,7 @@ def unwanted_force(force_world: np.ndarray, profile: ComplianceProfile) -> np.nd
     """The force beyond the profile's reference, shortened by the deadband (zero inside it), so
     that the yield starts smoothly at the deadband's edge."""
     excess = force_world - np.asarray(profile.reference_force_n)
-    norm = float(np.linalg.norm(excess))
+    norm = length(excess)
     return excess * (1.0 - profile.deadband_n / norm) if norm > profile.deadband_n else np.zeros(3)
 
 

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ait.compiled import V, compiled
+
 
 @dataclass(frozen=True)
 class JointLoop:
@@ -26,9 +28,16 @@ class JointLoop:
                 gravity: np.ndarray, scale: np.ndarray) -> np.ndarray:
         """Gravity compensation plus the PI output (times ``scale``, per joint), the PI output
         within the PID limits and the sum within the motor limits."""
-        pi = self.velocity_gains * (qd_command - qd) + self.integral_torques(reference_lead)
-        pi = (scale * pi).clip(-self.pid_limits, self.pid_limits)
-        return (gravity + pi).clip(-self.motor_limits, self.motor_limits)
+        return _pi_torques(self.velocity_gains, self.integral_gains, self.pid_limits, self.motor_limits,
+                           qd_command, qd, reference_lead, gravity, scale)
+
+
+@compiled(V(V, V, V, V, V, V, V, V, V))
+def _pi_torques(velocity_gains, integral_gains, pid_limits, motor_limits, qd_command, qd, reference_lead, gravity,
+                scale):
+    pi = scale * (velocity_gains * (qd_command - qd) + integral_gains * reference_lead)
+    pi = np.minimum(np.maximum(pi, -pid_limits), pid_limits)
+    return np.minimum(np.maximum(gravity + pi, -motor_limits), motor_limits)
 
 
 class StallDetector:
@@ -43,6 +52,9 @@ class StallDetector:
         self.release_rad_s = release_rad_s
         self.direction = np.zeros(len(thresholds_n_m))  # sign of the stalled push, 0: not stalled
         self.scale = np.ones(len(thresholds_n_m))  # of each joint's controller torque
+        self.engaged = False  # a joint stalled, or its torque not yet back to full
+        self._none = np.zeros(len(thresholds_n_m), dtype=bool)
+        self._none.flags.writeable = False
 
     @property
     def stalled(self) -> np.ndarray:
@@ -51,6 +63,8 @@ class StallDetector:
     def update(self, integral_torques: np.ndarray, qd_desired: np.ndarray, dt: float) -> np.ndarray:
         """Called every control step; returns the joints that recovered in it (their references
         should be set back to the measured positions)."""
+        if not self.engaged and max((np.abs(integral_torques) - self.thresholds).tolist()) <= 0.0:
+            return self._none  # nothing stalls, as in almost every step: numpy's per-call cost is the step's
         stalled = self.stalled
         recovered = stalled & (qd_desired * self.direction < -self.release_rad_s)
         self.direction[recovered] = 0
@@ -58,4 +72,5 @@ class StallDetector:
         self.direction[newly] = np.sign(integral_torques[newly])
         step = dt / self.ramp_s
         self.scale = (self.scale + np.where(self.stalled, -step, step)).clip(0.0, 1.0)
+        self.engaged = bool(self.direction.any() or self.scale.min() < 1.0)
         return recovered

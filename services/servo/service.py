@@ -135,18 +135,19 @@ class Servo(Service):
         qd = joint_velocities(jac, twist, self.weights, p.damping_m2, secondary)
         contact = world_force(self.sensor_force, frames[-1][:3, :3]) - self.payload.weight_n
         force = unwanted_force(contact, self.profile)
-        if force.any():  # inside the deadband, as in most steps, nothing yields
+        if np.count_nonzero(force):  # inside the deadband, as in most steps, nothing yields
             yielding = yield_velocity(jac[:3], force, p.compliance_gain_rad_s_per_n_m * self.profile.gain_scale)
             self._move_goals(jac @ yielding * dt)
             qd += yielding
         qd = clip_to_joint_range(self.q_ref, qd, *self.joint_range, self.accel_limits, p.workspace_return_per_s)
         qd = scale_to_speed_limits(qd, self.speed_limits)
         recovered = self.stall.update(self.loop.integral_torques(self.q_ref - q), qd, dt)
-        self.q_ref[recovered] = q[recovered]  # drop the wound-up lead
         qd = limit_acceleration(qd, self.qd_command, self.accel_limits, dt)
-        stalled = self.stall.stalled
-        qd[stalled] = 0.0  # a stalled joint's reference waits where it stalled
-        self.ctx.metrics["stalled_joints"] = int(stalled.sum())
+        if self.stall.engaged:  # a joint stalled or recovering (a recovery leaves its torque ramping up)
+            self.q_ref[recovered] = q[recovered]  # drop the wound-up lead
+            stalled = self.stall.stalled
+            qd[stalled] = 0.0  # a stalled joint's reference waits where it stalled
+            self.ctx.metrics["stalled_joints"] = int(stalled.sum())
         self.qd_command = qd
         self.q_ref = self.q_ref + qd * dt
         return qd
