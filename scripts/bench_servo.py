@@ -4,6 +4,8 @@
 1. Compute time per 500 Hz step: the servo's WAM_STATE handler (kinematics, least squares,
    nullspace, limits, PI, gravity, publishing WAM_COMMAND), in lockstep beside the emulator while it
    follows a velocity that sweeps the hand around the workspace; p50 / p99 / max (target p99 < 0.5 ms).
+   Then the same with the process idle for 1.5 ms before each step, as it is between real-time steps:
+   on this machine, a wake-up finds the caches cold and the same step takes two to three times longer.
 2. Latency in lockstep: from a SERVO_TARGET's publication to the first WAM_COMMAND that carries its
    cause_utime, in 500 Hz steps.
 3. In real time (--realtime S): the emulator and the servo as their own processes, targets at 50 Hz
@@ -34,6 +36,7 @@ from ait.services.servo import Servo
 
 TARGET_PERIOD_S = 0.02
 STEP_US = 2000
+IDLE_S = 0.0015  # between real-time steps, the servo waits ~1.5 ms for the next WAM_STATE
 
 
 def sweeping_target(t: float) -> msgs.servo_target_t:
@@ -47,18 +50,22 @@ def sweeping_target(t: float) -> msgs.servo_target_t:
 
 
 class TimedServo(Servo):
-    """The servo, its control step timed."""
+    """The servo, its control step timed, after an idle pause if ``pause_s``."""
 
     durations: list[float] = []
+    pause_s = 0.0
 
     def on_wam_state(self, msg, now):
+        if self.pause_s:
+            time.sleep(self.pause_s)
         started = time.perf_counter()
         super().on_wam_state(msg, now)
         self.durations.append(time.perf_counter() - started)
 
 
-def measure(seconds: float) -> tuple[np.ndarray, list[int]]:
+def measure(seconds: float, pause_s: float = 0.0) -> tuple[np.ndarray, list[int]]:
     """Step durations (ms) and, for every target, the steps until a WAM_COMMAND carried it."""
+    TimedServo.pause_s = pause_s
     durations, latencies, pending = TimedServo.durations, [], {}
     with Lockstep(seed=1) as sim:
         sim.add(Emulator, EmulatorParams(start_pose="neutral"))
@@ -139,6 +146,9 @@ def main() -> None:
     p50, p99 = np.percentile(durations, [50, 99])
     print(f"servo step compute time over {len(durations)} steps: p50 {p50:.3f} ms, p99 {p99:.3f} ms, "
           f"max {durations.max():.3f} ms (target p99 < 0.5 ms)")
+    idle = measure(args.seconds, pause_s=IDLE_S)[0]
+    print(f"the same, each step after {IDLE_S * 1e3:g} ms idle: p50 {np.percentile(idle, 50):.3f} ms, "
+          f"p99 {np.percentile(idle, 99):.3f} ms, max {idle.max():.3f} ms")
     print(f"SERVO_TARGET to the first WAM_COMMAND using it, lockstep: {min(latencies)}..{max(latencies)} steps "
           f"of 2 ms over {len(latencies)} targets")
     if args.realtime:

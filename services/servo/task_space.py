@@ -64,6 +64,32 @@ def rotated(rotation: np.ndarray, rotation_vector: np.ndarray) -> np.ndarray:
     return turn @ np.ascontiguousarray(rotation)
 
 
+@compiled(V(M, V))
+def solve(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """x with matrix x = vector, by Gaussian elimination with partial pivoting."""
+    n = len(vector)
+    a, b = matrix.copy(), vector.copy()
+    for col in range(n):
+        pivot = col + np.argmax(np.abs(a[col:, col]))
+        if a[pivot, col] == 0.0:
+            raise np.linalg.LinAlgError("singular matrix")
+        for c in range(n):
+            a[col, c], a[pivot, c] = a[pivot, c], a[col, c]
+        b[col], b[pivot] = b[pivot], b[col]
+        for r in range(col + 1, n):
+            factor = a[r, col] / a[col, col]
+            for c in range(col, n):
+                a[r, c] -= factor * a[col, c]
+            b[r] -= factor * b[col]
+    x = np.empty(n)
+    for r in range(n - 1, -1, -1):
+        total = b[r]
+        for c in range(r + 1, n):
+            total -= a[r, c] * x[c]
+        x[r] = total / a[r, r]
+    return x
+
+
 @compiled(V(M, V, V, F, V))
 def joint_velocities(jac: np.ndarray, twist: np.ndarray, weights: np.ndarray, damping: float,
                      secondary: np.ndarray) -> np.ndarray:
@@ -71,12 +97,25 @@ def joint_velocities(jac: np.ndarray, twist: np.ndarray, weights: np.ndarray, da
     up some tracking rather than ask for unbounded joint speeds), plus ``secondary`` projected by I - J^+ J,
     J^+ = J^T (J J^T)^-1, so that it does not move the end effector.
 
-    The least squares is taken in its 6x6 form J^T W (J J^T W + lambda I)^-1 v. Compiled: as numpy calls on
-    6x7 matrices, the per-call cost was most of the servo's 500 Hz step.
+    The least squares is taken in its 6x6 form J^T W (J J^T W + lambda I)^-1 v; the products are written out
+    as loops, as BLAS and LAPACK calls on 6x7 matrices cost more than the arithmetic.
     """
-    jac, jac_t = np.ascontiguousarray(jac), np.ascontiguousarray(jac.T)
-    weighted = jac_t * weights
-    identity = np.eye(jac.shape[0])
-    task = np.linalg.solve(jac @ weighted + damping * identity, twist)
-    moving = np.linalg.solve(jac @ jac_t + REGULARISATION * identity, jac @ np.ascontiguousarray(secondary))
-    return weighted @ task + secondary - jac_t @ moving
+    rows, cols = jac.shape
+    weighted_gram, gram = np.empty((rows, rows)), np.empty((rows, rows))  # J W J^T + lambda I, J J^T + eps I
+    moved = np.zeros(rows)  # J secondary
+    for i in range(rows):
+        for k in range(rows):
+            total = 0.0
+            for j in range(cols):
+                total += jac[i, j] * jac[k, j]
+            weighted_gram[i, k], gram[i, k] = total * weights[k], total
+        weighted_gram[i, i] += damping
+        gram[i, i] += REGULARISATION
+        for j in range(cols):
+            moved[i] += jac[i, j] * secondary[j]
+    task, moving = solve(weighted_gram, twist), solve(gram, moved)
+    qd = secondary.copy()
+    for j in range(cols):
+        for i in range(rows):
+            qd[j] += jac[i, j] * (weights[i] * task[i] - moving[i])
+    return qd

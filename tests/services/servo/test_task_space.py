@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 from ait import msgs
 from ait.robot import jacobian, load_description
 from ait.services.servo.goal import HOLD, POSE, ROTATION, TRANSLATION, VELOCITY, AxisCommand, Gains, follow
-from ait.services.servo.task_space import clip_norm, joint_velocities, rotated, rotation_error, rotation_vector
+from ait.services.servo.task_space import clip_norm, joint_velocities, rotated, rotation_error, rotation_vector, solve
 
 DESCRIPTION = load_description()
 
@@ -107,3 +107,11 @@ def test_a_target_that_is_no_pose_has_no_orientation_to_read():
     translation, rotation = axis_commands(msg)
     assert translation.mode == rotation.mode == HOLD
     np.testing.assert_allclose(rotation.pose, np.eye(3))
+
+
+def test_the_compiled_solve_pivots_and_refuses_a_singular_matrix():
+    matrix = np.array([[0.0, 2.0, 1.0], [1.0, 1.0, 0.0], [3.0, 0.0, 1.0]])  # a zero first pivot
+    vector = np.array([5.0, 3.0, 4.0])
+    np.testing.assert_allclose(solve(matrix, vector), [1.0, 2.0, 1.0])
+    with pytest.raises(np.linalg.LinAlgError):
+        solve(np.array([[1.0, 2.0], [2.0, 4.0]]), np.array([1.0, 1.0]))
