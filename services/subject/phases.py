@@ -74,6 +74,10 @@ class Plan:
     holding_aperture: float = 0.3  # fingers round the object: touching it and closed past this
     missed_aperture: float = 0.9  # closed this far without touching: it missed
     carry_clearance_m: float = 0.05  # TRANSPORT: lift by this, carry this high above the destination
+    # carrying: the goal aperture is this much more closed than the hand, a light steady squeeze. A person
+    # holding an object intends to keep holding it, not to close the hand as hard as it goes; through a
+    # noisy decoder, that weak intention sometimes reads as "open" (the paper's unintended releases).
+    holding_squeeze: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -144,10 +148,11 @@ def goal_of(state: State, task: Task, seen: Seen, plan: Plan) -> Goal:
         if target is None:  # not in view: stay and wait for it
             return Goal(seen.hand_m, 0.0)
         return Goal(target.position_m, 0.0 if phase == Phase.REACH else 1.0)
+    holding = min(seen.aperture + plan.holding_squeeze, 1.0)
     if phase == Phase.LIFT or (phase == Phase.HOLD and task.action == Action.GRASP_LIFT):
         rise = task.lift_height_m if task.action == Action.GRASP_LIFT else plan.carry_clearance_m
-        return Goal(state.lift_from_m + np.array([0.0, 0.0, rise]), 1.0)
+        return Goal(state.lift_from_m + np.array([0.0, 0.0, rise]), holding)
     if phase == Phase.TRANSPORT:
-        return Goal(task.destination_m + np.array([0.0, 0.0, plan.carry_clearance_m]), 1.0)
+        return Goal(task.destination_m + np.array([0.0, 0.0, plan.carry_clearance_m]), holding)
     # RELEASE: open where the hand is
     return Goal(None, 0.0)

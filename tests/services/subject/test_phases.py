@@ -77,8 +77,9 @@ def test_transport_lifts_carries_releases_and_returns():
     carry = next_state(lift, CARRY, seen(up, 0.4, cube_m=up, touching=True), PLAN)
     assert carry.phase == Phase.TRANSPORT
     over_m = DESTINATION_M + [0, 0, PLAN.carry_clearance_m]
-    goal = goal_of(carry, CARRY, seen(up), PLAN)
-    assert goal.position_m == pytest.approx(over_m) and goal.aperture == 1.0, "keeps squeezing while carrying"
+    goal = goal_of(carry, CARRY, seen(up, 0.4), PLAN)
+    assert goal.position_m == pytest.approx(over_m), "carries it over the destination"
+    assert goal.aperture == pytest.approx(0.4 + PLAN.holding_squeeze), "a light squeeze while carrying"
     release = next_state(carry, CARRY, seen(over_m + [0.02, 0, 0], 0.4, cube_m=over_m, touching=True), PLAN)
     assert release.phase == Phase.RELEASE
     goal = goal_of(release, CARRY, seen(over_m), PLAN)
