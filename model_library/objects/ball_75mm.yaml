@@ -16,7 +16,10 @@ grasps:
     yaw_copies: 4
     launch_distance_m: 0.15
     cone: {half_angle_rad: 0.5, radius_m: 0.025}
-    preshape: {f1_rad: 0.4, f2_rad: 0.4, f3_rad: 0.4, spread_rad: 1.0471976}  # fingers 120 degrees apart
+    # F1 and F2 side by side against F3: closing from a three-finger spread (120 degrees) squeezed the
+    # ball out of the emulated hand at every preshape (0 to 0.4 rad) and height (0 to 2 cm) tried;
+    # two against one held it through a 15 cm lift at all of them (tests/services/emulator/test_grasp.py)
+    preshape: {f1_rad: 0.4, f2_rad: 0.4, f3_rad: 0.4, spread_rad: 0.0}
     squeeze: 0.5
 compliance:
   grasp: {reference_force_n: [0.0, 0.0, 0.0], deadband_n: 3.0, gain_scale: 1.0}

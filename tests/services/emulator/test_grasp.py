@@ -1,5 +1,5 @@
 """The hand closes on a 5 cm cube, the TorqueSwitch breaks away, the cube is lifted, and the wrist
-F/T reads its weight."""
+F/T reads its weight; the model library's ball grasp holds the ball through a lift."""
 
 import numpy as np
 import pytest
@@ -28,11 +28,11 @@ def sim_control(op, name="", type_name="", position=(0, 0, 0), orientation=(0, 0
     return msg
 
 
-def hand_command(mode: int, finger_value: float, effort: float = 1.0) -> msgs.hand_command_t:
-    """The three fingers in one mode, the spread held at 0."""
+def hand_command(mode: int, finger_value: float, effort: float = 1.0, spread_rad: float = 0.0) -> msgs.hand_command_t:
+    """The three fingers in one mode, the spread held at ``spread_rad``."""
     msg = msgs.hand_command_t()
     msg.mode = [mode] * 3 + [msgs.hand_command_t.MODE_POSITION]
-    msg.value = [finger_value] * 3 + [0.0]
+    msg.value = [finger_value] * 3 + [spread_rad]
     msg.max_effort = [effort] * 4
     return msg
 
@@ -61,11 +61,11 @@ def holding():
     rig.sim.close()
 
 
-def grasp_at(cube_position) -> np.ndarray:
-    """The grasp frame of GRASP on an upright cube at ``cube_position``."""
+def grasp_at(object_position, grasp=GRASP) -> np.ndarray:
+    """The grasp frame of ``grasp`` on an upright object at ``object_position``."""
     pose = np.eye(4)
-    pose[:3, :3] = Rotation.from_quat(GRASP.orientation).as_matrix()
-    pose[:3, 3] = np.asarray(cube_position) + GRASP.position_m
+    pose[:3, :3] = Rotation.from_quat(grasp.orientation).as_matrix()
+    pose[:3, 3] = np.asarray(object_position) + grasp.position_m
     return pose
 
 
@@ -103,3 +103,32 @@ def test_the_wrist_sensor_reads_the_cubes_weight_at_rest(holding):
     force_world = sensor2world @ Rotation.from_euler("z", -DESCRIPTION.hand.mount_yaw_rad).apply(force_sensor)
     assert np.linalg.norm(force_sensor) == pytest.approx(weight, rel=0.10)
     assert force_world[2] == pytest.approx(-weight, rel=0.10)  # the cube pulls down
+
+
+def test_the_library_ball_grasp_holds_the_ball_through_a_lift():
+    rig = build_rig(EmulatorParams(scene="arat_ball_75mm", start_pose="neutral"), JointHold)
+    try:
+        hold = rig.others[0]
+        hold.target = DESCRIPTION.arm.neutral_rad
+        rig.sim.run_for(0.1)
+        ball = np.array(rig.truth("ball_75mm").position)
+        grasp = next(g for g in load_object("ball_75mm").grasps if g.name == "top_0")
+        shape = grasp.preshape
+        rig.sim.publish("HAND_COMMAND", hand_command(msgs.hand_command_t.MODE_POSITION, shape.f1_rad,
+                                                     spread_rad=shape.spread_rad))
+        rig.sim.run_for(1.0)
+        above = grasp_ik(DESCRIPTION, grasp_at(ball + [0, 0, 0.12], grasp), DESCRIPTION.arm.neutral_rad)
+        at_ball = grasp_ik(DESCRIPTION, grasp_at(ball, grasp), above)
+        lifted = grasp_ik(DESCRIPTION, grasp_at(ball + [0, 0, LIFT_M], grasp), at_ball)
+        move(rig, hold, DESCRIPTION.arm.neutral_rad, above, seconds=2.0)
+        move(rig, hold, above, at_ball, seconds=2.0)
+        rig.sim.publish("HAND_COMMAND", hand_command(msgs.hand_command_t.MODE_VELOCITY, 1.5,
+                                                     spread_rad=shape.spread_rad))
+        rig.sim.run_for(2.0)
+        hold.payload_kg = load_object("ball_75mm").mass_kg
+        move(rig, hold, at_ball, lifted, seconds=2.0)
+        held = rig.truth("ball_75mm")
+        assert held.touching_hand and not held.touching_table
+        assert held.position[2] > ball[2] + LIFT_M - 0.02
+    finally:
+        rig.sim.close()
