@@ -29,7 +29,7 @@ def test_a_simulated_subject_carries_the_cube_onto_the_platform_and_the_trial_is
     with Lockstep(seed=2) as sim:
         sim.add(Emulator, EmulatorParams(start_pose="neutral"))
         sim.add(Servo)
-        sim.add(Assist, AssistParams(mode="dc", release_area_lower_m=lower, release_area_upper_m=upper))
+        sim.add(Assist, AssistParams(mode="ait", release_area_lower_m=lower, release_area_upper_m=upper))
         sim.add(SimObjects)
         sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
         sim.add(Subject, SubjectParams(session_seed=CALIBRATION_SEED))
