@@ -1,4 +1,5 @@
-"""The WAM's kinematic and gravity model, pure numpy: what the servo computes at 500 Hz.
+"""The WAM's kinematic and gravity model: what the servo computes at 500 Hz, so its per-step parts are
+compiled (:mod:`ait.compiled`).
 
 Conventions: SI units, radians, joint order J1..J7. Every pose is in the world frame (the WAM base
 frame: origin at the centre of the base mounting plate, x toward the table, z up). Frames 0..7 are
@@ -36,8 +37,7 @@ def link_frames(desc: RobotDescription, q) -> np.ndarray:
 
 @compiled(T4(M, T3, T3, T3, M))
 def _dh_chain(q, dh_cos, dh_sin, dh_fixed, frame0):
-    """frame_{i+1} = frame_i (cos q_i dh_cos_i + sin q_i dh_sin_i + dh_fixed_i), in compiled loops: as numpy
-    calls on 4x4 matrices, the per-call cost was most of the servo's 500 Hz step."""
+    """frame_{i+1} = frame_i (cos q_i dh_cos_i + sin q_i dh_sin_i + dh_fixed_i)."""
     n = q.shape[0]
     frames = np.empty((n, N_ARM_JOINTS + 1, 4, 4))
     step = np.empty((4, 4))
@@ -98,8 +98,7 @@ def frames_gravity_torques(desc: RobotDescription, frames: np.ndarray, g: float 
 @compiled(V(T3, M, M, F, F))
 def _carried_gravity_torques(frames, first_moments, payload_moment, payload_kg, g):
     """Joint j carries every mass outboard of it, so its torque is the z component of
-    z_{j-1} x (first moment - carried mass * o_{j-1}), with the moments and masses summed from the tip
-    (compiled: the servo runs it at 500 Hz)."""
+    z_{j-1} x (first moment - carried mass * o_{j-1}), with the moments and masses summed from the tip."""
     torques = np.empty(N_ARM_JOINTS)
     moment_x = moment_y = mass = 0.0
     for j in range(N_ARM_JOINTS - 1, -1, -1):
@@ -169,7 +168,7 @@ def _first_moments(desc: RobotDescription, frames: np.ndarray, payload_kg: float
 def point_jacobian(frames: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Geometric Jacobian (6, n) of a point fixed to link n, from DH frames 0..n (``link_frames(...)[:n + 1]``):
     joint j turns about z of frame j-1, so its column is (z x (point - o), z). For a controller that has
-    the frames already; compiled, as it runs at 500 Hz."""
+    the frames already."""
     n = frames.shape[0] - 1
     jac = np.empty((6, n))
     for j in range(n):

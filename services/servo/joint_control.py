@@ -64,7 +64,7 @@ class StallDetector:
         """Called every control step; returns the joints that recovered in it (their references
         should be set back to the measured positions)."""
         if not self.engaged and max((np.abs(integral_torques) - self.thresholds).tolist()) <= 0.0:
-            return self._none  # nothing stalls, as in almost every step: numpy's per-call cost is the step's
+            return self._none  # nothing stalls, as in almost every step: skip the work
         stalled = self.stalled
         recovered = stalled & (qd_desired * self.direction < -self.release_rad_s)
         self.direction[recovered] = 0

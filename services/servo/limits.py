@@ -1,9 +1,7 @@
 """Limits that hold whatever the target asks: the workspace box, joint positions, speeds and
 accelerations. The position limits brake at a deceleration the acceleration limit allows, so that
-the acceleration limit, applied last, never carries the reference past them.
-
-Compiled, like the rest of the servo's per-step numerics: on 3 or 7 values, numpy's per-call cost
-(several times larger when the caches are cold, as they are at each 500 Hz wake-up) was most of the step.
+the acceleration limit, applied last, never carries the reference past them. Compiled
+(:mod:`ait.compiled`), as the servo applies them every step.
 """
 
 import math
