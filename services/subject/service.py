@@ -1,8 +1,9 @@
 """The simulated BCI subject: instructed by TASK, watching the rig, firing NEURAL_BINS.
 
 It sees the arm (WAM_STATE through the forward kinematics of the grasp frame), the hand
-(HAND_STATE) and the objects (SIM_TRUTH) a visual delay late, goes through the phases of the
-instruction on that view (:mod:`.phases`), intends a velocity with a human-like feedback law and
+(HAND_STATE) and the objects (SIM_TRUTH) a visual delay late, with the hand's depth along its line
+of sight misjudged (:mod:`.sight`), goes through the phases of the instruction on that view
+(:mod:`.phases`), intends a velocity with a human-like feedback law and
 motor noise (:mod:`.control`), and that intention drives the implant's population of channels
 (:mod:`ait.bci.population`), one bin of threshold crossings per bin period. Under WATCH it intends
 the motion it sees, with the engagement of observation (two-step calibration, step 1).
@@ -24,6 +25,7 @@ from ait.services.subject.control import ControlLaw, MotorNoise, intended_veloci
 from ait.services.subject.delay import DelayLine
 from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, Task, first_state, goal_of, \
     next_state
+from ait.services.subject.sight import misjudged
 
 PROFILE_BY_NAME = {profile.name: profile for profile in PROFILES}
 PHASES = list(Phase)
@@ -37,6 +39,10 @@ class SubjectParams:
                                  "is the day the decoder was fitted on")
     bin_rate_hz: float = param(0.0, "bins per second; 0: the profile's (33.3 Hz subject_1, 50 Hz subject_2)")
     visual_delay_s: float = param(0.2, "how old the subject's view of the arm, hand and objects is")
+    seat_m: tuple[float, float, float] = param((0.5, 1.0, 0.45), "the subject's eyes, world: about 1 m to the "
+                                                                  "robot's left, seated above the table")
+    depth_error_m: float = param(0.02, "std of the hand's misjudged depth along the line of sight, drawn "
+                                       "at each reach")
     gain_per_s: float = param(2.5, "intended speed per m from the goal (m/s per m)")
     max_speed_m_s: float = param(0.15, "the intended speed's ceiling")
     damping: float = param(0.3, "share of the seen velocity intended against it (braking)")
@@ -55,8 +61,9 @@ class SubjectParams:
         elif abs(self.bin_rate_hz - profile_hz) > 1e-9:
             raise ParamError(f"subject: bin_rate_hz {self.bin_rate_hz:g} is not {self.profile}'s "
                              f"{profile_hz:g} Hz; leave it 0")
-        if self.visual_delay_s < 0:
-            raise ParamError(f"subject: visual_delay_s must be >= 0, not {self.visual_delay_s}")
+        for name in ("visual_delay_s", "depth_error_m"):
+            if not getattr(self, name) >= 0:
+                raise ParamError(f"subject: {name} must be >= 0, not {getattr(self, name)}")
 
 
 @dataclass(frozen=True)
@@ -99,8 +106,9 @@ class Subject(Service):
         self.arm, self.hand, self.truth = DelayLine(keep_us), DelayLine(keep_us), DelayLine(keep_us)
         self.task = Task(Action.REST)
         self.state = first_state(self.task)
+        self.depth_error_m = 0.0  # this attempt's misjudgment of the hand's depth
         self.bin_index = 0
-        self.ctx.metrics.update(bins=0, phase=0, step_ms=0.0)
+        self.ctx.metrics.update(bins=0, phase=0, step_ms=0.0, depth_error_m=0.0)
         self.ctx.log.info("subject: %s (%d channels, %g ms bins), session %d", self.profile.name,
                           self.profile.n_channels, self.bin_us / 1e3, p.session_seed)
 
@@ -109,6 +117,7 @@ class Subject(Service):
     def on_task(self, msg: msgs.task_t, now: int) -> None:
         self.task = Task(Action(msg.action), msg.object, np.array(msg.destination), msg.lift_height)
         self.state = first_state(self.task)
+        self._judge_depth()
         self.ctx.log.info("subject: trial %d, %s %s", msg.trial_id, self.task.action.name, msg.object)
 
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
@@ -129,7 +138,7 @@ class Subject(Service):
         self.ctx.publish("NEURAL_BINS", self._bins(now, counts))
         self.bin_index += 1
         self.ctx.metrics.update(bins=self.bin_index, phase=PHASES.index(self.state.phase),
-                                step_ms=1e3 * (clock() - started))
+                                step_ms=1e3 * (clock() - started), depth_error_m=self.depth_error_m)
 
     def _intention(self, now: int) -> np.ndarray:
         """This bin's intended 4-D velocity; at rest, or before the first view of the arm, none."""
@@ -143,11 +152,19 @@ class Subject(Service):
             before = self.hand.at(seen_at - self.bin_us)
             grasp = 0.0 if before is None else (aperture - before) / self.profile.bin_s * self.full_close_s
             return self.noise(self.params.observation_engagement * np.append(velocity_m_s, grasp))
-        hand_m = grasp_pose(self.description, arm.position_rad)[:3, 3]
+        hand_m = misjudged(grasp_pose(self.description, arm.position_rad)[:3, 3], self.params.seat_m,
+                           self.depth_error_m)
         seen = Seen(hand_m, aperture, self.truth.at(seen_at) or {})
+        was = self.state.phase
         self.state = next_state(self.state, self.task, seen, self.plan)
+        if self.state.phase == Phase.REACH and was != Phase.REACH:
+            self._judge_depth()
         goal = goal_of(self.state, self.task, seen, self.plan)
         return self.noise(intended_velocity(self.law, goal.position_m, goal.aperture, hand_m, velocity_m_s, aperture))
+
+    def _judge_depth(self) -> None:
+        """A new attempt (an instruction, or a reach again): the hand's depth is misjudged afresh."""
+        self.depth_error_m = float(self.params.depth_error_m * self.ctx.rng.standard_normal())
 
     def _bins(self, now: int, counts: np.ndarray) -> msgs.neural_bins_t:
         msg = msgs.neural_bins_t()

@@ -83,11 +83,11 @@ def test_at_rest_the_counts_are_the_baselines_whatever_the_arm_does():
 
 
 def decoded_commands(action: int, destination=(0.0, 0.0, 0.0), arm_velocity_rad_s=np.zeros(7), decoder_path=None,
-                     seconds: float = 6.0) -> np.ndarray:
+                     seconds: float = 6.0, seed: int = 3, **subject) -> np.ndarray:
     """USER_COMMAND (velocity, grasp) decoded from the subject's bins while the arm is held."""
-    with Lockstep(seed=3) as sim:
+    with Lockstep(seed=seed) as sim:
         sim.add(StillArm).velocity_rad_s = arm_velocity_rad_s
-        sim.add(Subject, SubjectParams(session_seed=CALIBRATION_SEED))
+        sim.add(Subject, SubjectParams(session_seed=CALIBRATION_SEED, **subject))
         sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
         commands = collect(sim, "USER_COMMAND", msgs.user_command_t)
         sim.publish("TASK", task(action, destination))
@@ -107,6 +107,20 @@ def test_a_reach_decodes_toward_the_target(decoder_path):
     assert 0.05 < np.linalg.norm(mean[:3]) < 0.3, "about the 0.15 m/s the arm held back seems to need"
 
 
+def test_a_misjudged_depth_moves_the_hand_along_the_line_of_sight(decoder_path):
+    """At its goal already, the subject sees the hand off it along the line of sight and corrects."""
+    seat_m = np.array(SubjectParams().seat_m)
+    line = (HAND_M - seat_m) / np.linalg.norm(HAND_M - seat_m)
+    quiet = dict(signal_noise=0.0, slow_noise=0.0)
+    for seed in (1, 5):  # judged nearer, and farther
+        mean = decoded_commands(msgs.task_t.ACTION_REACH, HAND_M, decoder_path=decoder_path, seed=seed,
+                                depth_error_m=0.3, **quiet)[20:].mean(axis=0)
+        assert abs(cosine(mean[:3], line)) > np.cos(np.radians(25))
+    judged_right = decoded_commands(msgs.task_t.ACTION_REACH, HAND_M, decoder_path=decoder_path, depth_error_m=0.0,
+                                    **quiet)[20:].mean(axis=0)
+    assert np.linalg.norm(judged_right[:3]) < 0.3 * np.linalg.norm(mean[:3])
+
+
 def test_watching_decodes_the_seen_motion_at_the_engagement_of_observation(decoder_path):
     arm_velocity_rad_s = np.array([0.0, 0.3, 0.0, -0.3, 0.0, 0.0, 0.0])
     seen_m_s = jacobian(DESCRIPTION, NEUTRAL_RAD)[:3] @ arm_velocity_rad_s
@@ -121,6 +135,7 @@ def test_watching_decodes_the_seen_motion_at_the_engagement_of_observation(decod
     (dict(profile="subject_3"), "profile 'subject_3' is not one of subject_1, subject_2"),
     (dict(profile="subject_2", bin_rate_hz=33.0), "bin_rate_hz 33 is not subject_2's 50 Hz; leave it 0"),
     (dict(visual_delay_s=-0.1), "visual_delay_s must be >= 0"),
+    (dict(depth_error_m=float("nan")), "depth_error_m must be >= 0, not nan"),
 ])
 def test_parameters_it_cannot_use_are_refused(params, message):
     with pytest.raises(ParamError, match=message):
