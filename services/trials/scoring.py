@@ -3,8 +3,9 @@
 The experimenter watches the object the trial is about (and, in the multi-object task, the ones it
 is not about). An object is *held* while it touches the hand, is off the table and the fingers press
 (the hand's pads, :func:`ait.robot.grip.fingers_touching`), and it *left the hand* once it no longer
-touches it; both must last ``confirm_s``, so a contact that flickers for a sample is neither a grasp
-nor a drop. Leaving the hand over the destination is a release, anywhere else a drop (within reach
+touches it. A let-go counts once it lasted ``let_go_s``, so a contact that flickers for a sample is no
+drop; a grasp once the hold lasted ``grasp_s``, as an experimenter watching would call it: an
+object flicked up by closing fingers and out again at once was never grasped (nor dropped). Leaving the hand over the destination is a release, anywhere else a drop (within reach
 it may be grasped again; out of reach the trial fails, or in Box and Blocks the block is put back).
 The goals:
 
@@ -57,7 +58,8 @@ class Rules:
     others: tuple[str, ...] = ()  # lift: holding one of these fails the trial
     table_z_m: float = 0.0
     reference_height_m: float = 0.05  # LIFT: the held object's bottom this high
-    confirm_s: float = 0.1  # a grasp or a let-go lasts this long to count
+    grasp_s: float = 0.5  # a hold lasts this long to count as a grasp
+    let_go_s: float = 0.1  # and a let-go this long to count as one
     grip_fingers: int = 2  # fingers pressing for a hold
     rest_speed_m_s: float = 0.02  # slower than this, the object is at rest
     settle_s: float = 0.3  # at rest this long on the platform: placed
@@ -85,19 +87,19 @@ class Event:
 
 @dataclass
 class _Hold:
-    """Debounced holding of one object: ``held`` flips when the opposite lasted ``confirm_s``."""
+    """Debounced holding of one object: ``held`` flips when the opposite lasted long enough."""
 
     held: bool = False
     since_s: float | None = None  # when the opposite of ``held`` began
 
-    def update(self, t: float, holding_now: bool, confirm_s: float) -> bool:
-        """True when ``held`` flipped at this sample."""
+    def update(self, t: float, holding_now: bool, grasp_s: float, let_go_s: float) -> bool:
+        """True when ``held`` flipped at this sample: a hold after ``grasp_s``, a let-go after ``let_go_s``."""
         if holding_now == self.held:
             self.since_s = None
             return False
         if self.since_s is None:
             self.since_s = t
-        if t - self.since_s >= confirm_s:
+        if t - self.since_s >= (let_go_s if self.held else grasp_s):
             self.held, self.since_s = holding_now, None
             return True
         return False
@@ -164,7 +166,7 @@ class Scorer:
         now = seen.touching_hand and not seen.touching_table and fingers_pressing >= r.grip_fingers
         hold = self._holds.setdefault(name, _Hold())
         # once held it stays held until it leaves the hand (set on the platform, it touches no table)
-        changed = hold.update(t, seen.touching_hand if hold.held else now, r.confirm_s)
+        changed = hold.update(t, seen.touching_hand if hold.held else now, r.grasp_s, r.let_go_s)
         return hold.held, changed
 
     def _others(self, t: float, objects: dict[str, Seen], fingers_pressing: int) -> list[Event]:

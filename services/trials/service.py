@@ -56,7 +56,8 @@ class TrialsParams:
     carry_height_m: float = param(0.12, "box_and_blocks: TASK's destination this high above the partition's top")
     separation_m: tuple[float, float] = param((0.10, 0.31), "multi_object: range of the blocks' distance")
     reach_m: float = param(0.95, "an object loose beyond this horizontal distance from the base is out of reach")
-    confirm_s: float = param(0.1, "a grasp or a let-go counts once it lasted this long")
+    grasp_s: float = param(0.5, "a hold counts as a grasp once it lasted this long (a flick is none)")
+    let_go_s: float = param(0.1, "a let-go counts once it lasted this long")
     contact_n: float = param(1.0, "a finger presses when its pad's force is at least this")
     grip_fingers: int = param(2, "a hold needs this many fingers pressing")
     rest_s: float = param(0.3, "arat: at rest on the platform this long is a success")
@@ -74,6 +75,9 @@ class TrialsParams:
             raise ParamError(f"trials: mode {self.mode!r} is not one of {', '.join(MODES)}")
         if self.trials < 1 or self.time_limit_s <= 0:
             raise ParamError(f"trials: trials ({self.trials}) and time_limit_s ({self.time_limit_s}) must be positive")
+        for name in ("grasp_s", "let_go_s"):
+            if not 0 <= getattr(self, name) < np.inf:
+                raise ParamError(f"trials: {name} must be a duration >= 0, not {getattr(self, name)}")
         if self.protocol == "arat" and f"arat_{self.object}" not in scene_names():
             raise ParamError(f"trials: no ARAT scene for object {self.object!r} (objects: {', '.join(ARAT_OBJECTS)})")
         if self.protocol == "multi_object" and self.object not in ("", *multi_object_blocks()):
@@ -225,7 +229,7 @@ class Trials(Service):
         self.scorer = Scorer(Rules(
             goal=plan.goal, target=plan.target, rest_height_m=plan.rest_height_m, time_limit_s=p.time_limit_s,
             destination=plan.region, others=plan.others, reference_height_m=p.reference_height_m,
-            confirm_s=p.confirm_s, grip_fingers=p.grip_fingers, settle_s=p.rest_s, reach_m=p.reach_m))
+            grasp_s=p.grasp_s, let_go_s=p.let_go_s, grip_fingers=p.grip_fingers, settle_s=p.rest_s, reach_m=p.reach_m))
         self.phase, self.started_us, self.events = "running", now, []
         self._event(Event(E.EVENT_START, plan.target, plan.scene), now)
         self._instruct(plan.action, now)

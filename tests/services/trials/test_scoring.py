@@ -65,8 +65,8 @@ def test_an_arat_object_carried_and_set_on_the_platform_is_a_success():
            .hold(1.0, Seen(ON_PLATFORM, STILL, False, False)))
     assert run.kinds() == [E.EVENT_GRASP, E.EVENT_LIFT, E.EVENT_RELEASE, E.EVENT_SUCCESS]
     grasp_s, lift_s = run.events[0][1], run.events[1][1]
-    assert 2.1 <= grasp_s <= 2.15, "a grasp counts once it lasted confirm_s"
-    assert grasp_s < lift_s < 3.0, "lifted: its bottom 5 cm above the table"
+    assert 2.5 <= grasp_s <= 2.55, "a grasp counts once the hold lasted grasp_s"
+    assert grasp_s <= lift_s < 3.0, "lifted: its bottom 5 cm above the table"
     summary = summarize(run.events)
     assert summary.outcome == E.EVENT_SUCCESS and summary.first_grasp_s == grasp_s and summary.drops == 0
     assert 5.5 < summary.completion_s < 5.6, "at rest on the platform for rest_s after the release"
@@ -78,6 +78,14 @@ def test_pushing_the_object_over_the_table_or_a_flicker_of_contact_is_no_grasp()
     assert run.kinds() == []
     run.hold(1.0, in_hand(START + [0, 0, 0.01]), fingers=1)
     assert run.kinds() == [], "touching the hand with one finger pressing: not held"
+
+
+def test_an_object_flicked_up_and_out_of_the_hand_at_once_was_never_grasped_nor_dropped():
+    up = START + [0.0, 0.0, 0.03]
+    run = Run(rules()).hold(0.4, carried(START, up, 0.2)).hold(0.1, falling(up)).hold(1.0, on_table())
+    assert run.kinds() == []
+    run.hold(0.6, carried(START, up, 0.2)).hold(0.2, falling(up))
+    assert run.kinds() == [E.EVENT_GRASP, E.EVENT_DROP], "held for grasp_s: a grasp, and then a drop"
 
 
 def test_a_drop_then_a_quick_regrasp_counts_one_drop_and_two_grasps():

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.runtime import Lockstep
+from ait.runtime import Lockstep, ParamError
 from ait.services.assist import Assist
 from ait.services.emulator import Emulator
 from ait.services.emulator.service import EmulatorParams
@@ -157,3 +157,14 @@ def test_a_mode_label_the_assist_contradicts_degrades_the_heartbeat(rig):
     r.sim.publish("ASSIST_STATUS", status)
     host = r.sim.hosts[0]
     assert host.state == msgs.heartbeat_t.STATE_DEGRADED and "the assist runs dc" in host.detail
+
+
+@pytest.mark.parametrize("params, message", [
+    (dict(protocol="arat", object="cube_50mm", trials=0), "trials \\(0\\) and time_limit_s"),
+    (dict(protocol="arat", object="cube_50mm", grasp_s=float("nan")), "grasp_s must be a duration >= 0, not nan"),
+    (dict(protocol="arat", object="cube_50mm", let_go_s=-0.1), "let_go_s must be a duration >= 0"),
+    (dict(protocol="arat", object="cube_500mm"), "no ARAT scene for object 'cube_500mm'"),
+])
+def test_parameters_it_cannot_use_are_refused(params, message):
+    with pytest.raises(ParamError, match=message):
+        TrialsParams(**params)
