@@ -116,6 +116,8 @@ class FingerGeometry:
     knuckle_mass_kg: float
     inner_mass_kg: float
     outer_mass_kg: float
+    pad_stiffness_n_m: float  # the links' rubber skin: contacts are springs, not rigid
+    pad_damping_n_s_m: float
 
 
 @dataclass(frozen=True)

@@ -91,6 +91,12 @@ hand:
     knuckle_mass_kg: 0.06
     inner_mass_kg: 0.08
     outer_mass_kg: 0.056
+    # The links' rubber skin (the tactile pads'): a few mm of rubber over about 1 cm^2 (E ~ 2 MPa)
+    # is 3e4-7e4 N/m; damped about critically for a link's mass. A rigid contact stops a closing
+    # finger within one 2 ms physics step, a 20-160 N spike that kicked the light wrist past its
+    # speed limits and flicked small objects out of the grasp.
+    pad_stiffness_n_m: 60000.0
+    pad_damping_n_s_m: 200.0
   # Velocities and efforts are estimates: about 1 s to close, a few N at the fingertip.
   spread: {lower_rad: 0.0, upper_rad: 3.141592653589793, velocity_rad_s: 2.0, effort_n_m: 1.0}
   inner:  {lower_rad: 0.0, upper_rad: 2.443, velocity_rad_s: 2.4, effort_n_m: 2.0}

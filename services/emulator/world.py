@@ -71,6 +71,10 @@ class World:
         pybullet.setGravity(0, 0, -GRAVITY_M_S2, physicsClientId=self.client)
         self.robot: PybulletRobot = load_robot(self.client)
         self.robot.disable_default_motors()
+        finger = self.description.hand.finger
+        for link in (link for links in self.robot.finger_links for link in links):
+            pybullet.changeDynamics(self.robot.body, link, contactStiffness=finger.pad_stiffness_n_m,
+                                    contactDamping=finger.pad_damping_n_s_m, physicsClientId=self.client)
         pybullet.enableJointForceTorqueSensor(self.robot.body, self.robot.ft_joint, True,
                                               physicsClientId=self.client)
         arm = self.description.arm
