@@ -6,10 +6,13 @@ x_L = x_G - l d_g. The envelope is a truncated cone on the segment from x_G to x
 wide at the grasp and widening by the half angle toward the launch point. The progress
 t = (x_E - x_G)^T (x_L - x_G) / ||x_L - x_G||^2 is 1 at the launch point and 0 at the grasp. (The
 paper prints (x_G - x_E)^T (x_L - x_G) / ||x_L - x_E||^2, which is infinite at the launch point and
-negative inside the cone: a typo for the projection its text describes.) A hand behind the grasp
-(t < 0) or beyond the launch point is outside, so it is never guided backward into the object.
+negative inside the cone: a typo for the projection its text describes.) A hand beyond the launch
+point is outside; one that overshot the grasp (t < 0) stays inside within ``radius_m`` of it (a
+cap on the cone's narrow end), and is guided back out to the grasp pose rather than dropped: a
+noisy final approach often goes a centimetre past, and losing the assistance there left the user
+closing the hand off-centre.
 
-c_g = k_t c_tran / (k_r c_rot) + c_kin, with c_tran = t inside the cone and infinity outside,
+c_g = k_t c_tran / (k_r c_rot) + c_kin, with c_tran = max(t, 0) inside and infinity outside,
 c_rot = |q_G . q_E| (1 for the same orientation, 0 half a turn away) and c_kin = 0 for a pose the
 arm can reach, infinity otherwise.
 """
@@ -62,7 +65,9 @@ def progress(envelope: Envelope, hand_m: np.ndarray) -> float:
 
 def in_envelope(envelope: Envelope, hand_m: np.ndarray) -> bool:
     t = progress(envelope, hand_m)
-    if not 0.0 <= t <= 1.0:
+    if t < 0.0:
+        return bool(np.linalg.norm(hand_m - envelope.grasp_m) <= envelope.radius_m)
+    if t > 1.0:
         return False
     axis = envelope.launch_m - envelope.grasp_m
     length = math.sqrt(float(np.dot(axis, axis)))
@@ -71,7 +76,7 @@ def in_envelope(envelope: Envelope, hand_m: np.ndarray) -> bool:
 
 
 def translation_cost(envelope: Envelope, hand_m: np.ndarray) -> float:
-    return progress(envelope, hand_m) if in_envelope(envelope, hand_m) else math.inf
+    return max(progress(envelope, hand_m), 0.0) if in_envelope(envelope, hand_m) else math.inf
 
 
 def rotation_cost(grasp_xyzw: np.ndarray, hand_xyzw: np.ndarray) -> float:

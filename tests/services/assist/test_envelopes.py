@@ -29,10 +29,16 @@ def test_the_cone_widens_from_the_grasp_to_the_launch_point():
     assert in_envelope(TOP, np.array([0.0, 0.0299, 0.0])) and not in_envelope(TOP, np.array([0.0, 0.0301, 0.0]))
 
 
-def test_a_hand_behind_the_grasp_or_beyond_the_launch_point_is_not_captured():
-    assert translation_cost(TOP, np.array([0.0, 0.0, -0.01])) == math.inf, "below the grasp: inside the object"
+def test_a_hand_beyond_the_launch_point_or_far_past_the_grasp_is_not_captured():
     assert translation_cost(TOP, np.array([0.0, 0.0, 0.16])) == math.inf
+    assert translation_cost(TOP, np.array([0.0, 0.0, -0.031])) == math.inf, "past the grasp by more than the radius"
+    assert translation_cost(TOP, np.array([0.025, 0.0, -0.02])) == math.inf, "0.032 m from it, aside"
     assert translation_cost(TOP, np.array([0.0, 0.0, 0.03])) == pytest.approx(0.2)
+
+
+def test_a_hand_just_past_the_grasp_stays_captured_at_no_cost():
+    assert in_envelope(TOP, np.array([0.0, 0.0, -0.029])) and in_envelope(TOP, np.array([0.015, 0.0, -0.02]))
+    assert translation_cost(TOP, np.array([0.01, 0.0, -0.01])) == 0.0
 
 
 def test_rotation_cost_is_the_quaternion_dot_product():
