@@ -73,7 +73,10 @@ class Plan:
     open_aperture: float = 0.15  # the hand counts as open below this
     holding_aperture: float = 0.3  # fingers round the object: touching it and closed past this
     missed_aperture: float = 0.9  # closed this far without touching: it missed
-    carry_clearance_m: float = 0.05  # TRANSPORT: lift by this, carry this high above the destination
+    # TRANSPORT: the object lifted straight up until it is this high above its destination (at least
+    # by this), carried across level, and let go this high over it: up, over and down, as people set
+    # an object on a raised surface, rather than a diagonal that drags it into the surface's side
+    carry_clearance_m: float = 0.05
     # carrying: the goal aperture is this much more closed than the hand, a light steady squeeze. A person
     # holding an object intends to keep holding it, not to close the hand as hard as it goes; through a
     # noisy decoder, that weak intention sometimes reads as "open" (the paper's unintended releases).
@@ -149,10 +152,15 @@ def goal_of(state: State, task: Task, seen: Seen, plan: Plan) -> Goal:
             return Goal(seen.hand_m, 0.0)
         return Goal(target.position_m, 0.0 if phase == Phase.REACH else 1.0)
     holding = min(seen.aperture + plan.holding_squeeze, 1.0)
-    if phase == Phase.LIFT or (phase == Phase.HOLD and task.action == Action.GRASP_LIFT):
-        rise = task.lift_height_m if task.action == Action.GRASP_LIFT else plan.carry_clearance_m
+    if task.action == Action.GRASP_LIFT and phase in (Phase.LIFT, Phase.HOLD):
+        return Goal(state.lift_from_m + np.array([0.0, 0.0, task.lift_height_m]), holding)
+    # where the hand goes to hold the object, as it hangs in the hand, clear above its destination
+    in_hand_m = seen.hand_m - target.position_m if target is not None else np.zeros(3)
+    over_m = task.destination_m + in_hand_m + np.array([0.0, 0.0, plan.carry_clearance_m])
+    if phase == Phase.LIFT:
+        rise = max(plan.carry_clearance_m, over_m[2] - state.lift_from_m[2])
         return Goal(state.lift_from_m + np.array([0.0, 0.0, rise]), holding)
     if phase == Phase.TRANSPORT:
-        return Goal(task.destination_m + np.array([0.0, 0.0, plan.carry_clearance_m]), holding)
+        return Goal(over_m, holding)
     # RELEASE: open where the hand is
     return Goal(None, 0.0)

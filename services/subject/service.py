@@ -43,6 +43,8 @@ class SubjectParams:
                                                                   "robot's left, seated above the table")
     depth_error_m: float = param(0.02, "std of the hand's misjudged depth along the line of sight, drawn "
                                        "at each reach")
+    max_depth_error_m: float = param(0.025, "misjudgments stop here: a gap wider than this is seen for what "
+                                            "it is (below the 3 cm at which the subject starts closing)")
     gain_per_s: float = param(2.5, "intended speed per m from the goal (m/s per m)")
     max_speed_m_s: float = param(0.15, "the intended speed's ceiling")
     damping: float = param(0.3, "share of the seen velocity intended against it (braking)")
@@ -61,7 +63,7 @@ class SubjectParams:
         elif abs(self.bin_rate_hz - profile_hz) > 1e-9:
             raise ParamError(f"subject: bin_rate_hz {self.bin_rate_hz:g} is not {self.profile}'s "
                              f"{profile_hz:g} Hz; leave it 0")
-        for name in ("visual_delay_s", "depth_error_m"):
+        for name in ("visual_delay_s", "depth_error_m", "max_depth_error_m"):
             if not getattr(self, name) >= 0:
                 raise ParamError(f"subject: {name} must be >= 0, not {getattr(self, name)}")
 
@@ -164,7 +166,9 @@ class Subject(Service):
 
     def _judge_depth(self) -> None:
         """A new attempt (an instruction, or a reach again): the hand's depth is misjudged afresh."""
-        self.depth_error_m = float(self.params.depth_error_m * self.ctx.rng.standard_normal())
+        p = self.params
+        self.depth_error_m = float(np.clip(p.depth_error_m * self.ctx.rng.standard_normal(), -p.max_depth_error_m,
+                                           p.max_depth_error_m))
 
     def _bins(self, now: int, counts: np.ndarray) -> msgs.neural_bins_t:
         msg = msgs.neural_bins_t()

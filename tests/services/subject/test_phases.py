@@ -70,16 +70,26 @@ def test_grasp_lift_holds_the_object_up_and_reaches_again_after_a_drop():
         "10 cm below, on the table again"
 
 
-def test_transport_lifts_carries_releases_and_returns():
-    hand = CUBE_M.copy()
+def test_transport_lifts_straight_up_carries_level_releases_and_returns():
+    in_hand = np.array([0.0, 0.0, 0.03])  # the cube hangs 3 cm below the hand
+    hand = CUBE_M + in_hand
     lift = State(Phase.LIFT, lift_from_m=hand)
-    up = hand + [0, 0, PLAN.carry_clearance_m]
-    carry = next_state(lift, CARRY, seen(up, 0.4, cube_m=up, touching=True), PLAN)
+    # up until the cube is clear above its destination: 0.1 + 0.03 + 0.05 for the hand
+    up = np.array([hand[0], hand[1], DESTINATION_M[2] + in_hand[2] + PLAN.carry_clearance_m])
+    goal = goal_of(lift, CARRY, seen(hand, 0.4, cube_m=CUBE_M, touching=True), PLAN)
+    assert goal.position_m == pytest.approx(up), "straight up to the carry height"
+    halfway = next_state(lift, CARRY, seen(hand + [0, 0, 0.05], 0.4, cube_m=CUBE_M + [0, 0, 0.05], touching=True),
+                         PLAN)
+    assert halfway.phase == Phase.LIFT, "5 cm up is not yet clear of the platform"
+    carry = next_state(lift, CARRY, seen(up, 0.4, cube_m=up - in_hand, touching=True), PLAN)
     assert carry.phase == Phase.TRANSPORT
-    over_m = DESTINATION_M + [0, 0, PLAN.carry_clearance_m]
-    goal = goal_of(carry, CARRY, seen(up, 0.4), PLAN)
-    assert goal.position_m == pytest.approx(over_m), "carries it over the destination"
+    over_m = DESTINATION_M + in_hand + [0, 0, PLAN.carry_clearance_m]
+    goal = goal_of(carry, CARRY, seen(up, 0.4, cube_m=up - in_hand, touching=True), PLAN)
+    assert goal.position_m == pytest.approx(over_m), "carries it level, over the destination"
     assert goal.aperture == pytest.approx(0.4 + PLAN.holding_squeeze), "a light squeeze while carrying"
+    low = State(Phase.LIFT, lift_from_m=np.array([0.5, 0.1, 0.3]))  # already above the carry height
+    assert goal_of(low, CARRY, seen(low.lift_from_m, 0.4, cube_m=low.lift_from_m - in_hand), PLAN).position_m == \
+        pytest.approx(low.lift_from_m + [0, 0, PLAN.carry_clearance_m]), "lifted by the clearance at least"
     release = next_state(carry, CARRY, seen(over_m + [0.02, 0, 0], 0.4, cube_m=over_m, touching=True), PLAN)
     assert release.phase == Phase.RELEASE
     goal = goal_of(release, CARRY, seen(over_m), PLAN)

@@ -114,7 +114,7 @@ def test_a_misjudged_depth_moves_the_hand_along_the_line_of_sight(decoder_path):
     quiet = dict(signal_noise=0.0, slow_noise=0.0)
     for seed in (1, 5):  # judged nearer, and farther
         mean = decoded_commands(msgs.task_t.ACTION_REACH, HAND_M, decoder_path=decoder_path, seed=seed,
-                                depth_error_m=0.3, **quiet)[20:].mean(axis=0)
+                                depth_error_m=0.3, max_depth_error_m=0.3, **quiet)[20:].mean(axis=0)
         assert abs(cosine(mean[:3], line)) > np.cos(np.radians(25))
     judged_right = decoded_commands(msgs.task_t.ACTION_REACH, HAND_M, decoder_path=decoder_path, depth_error_m=0.0,
                                     **quiet)[20:].mean(axis=0)
