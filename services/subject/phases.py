@@ -70,7 +70,11 @@ class Plan:
     off_object_m: float = 0.06  # the hand drifted this far while closing: open and reach again
     arrived_m: float = 0.03  # at a lift height or over a destination
     dropped_m: float = 0.08  # the object this far from the hand and not touching it: it fell
-    open_aperture: float = 0.15  # the hand counts as open below this
+    open_aperture: float = 0.15  # the hand counts as open below this (let go of an object)
+    # at the object, closing starts from a hand less closed than this: an open hand, or one the
+    # assistance preshaped (a third closed at most); waiting for it to look fully open, the subject
+    # never closed a preshaped hand
+    ready_aperture: float = 0.3
     holding_aperture: float = 0.3  # fingers round the object: touching it and closed past this
     missed_aperture: float = 0.9  # closed this far without touching: it missed
     # TRANSPORT: the object lifted straight up until it is this high above its destination (at least
@@ -119,7 +123,7 @@ def next_state(state: State, task: Task, seen: Seen, plan: Plan) -> State:
     if phase in _CARRYING and not target.touching_hand and to_object_m > plan.dropped_m:
         return State(Phase.REACH)
     if phase == Phase.REACH:
-        ready = to_object_m < plan.at_object_m and seen.aperture < plan.open_aperture
+        ready = to_object_m < plan.at_object_m and seen.aperture < plan.ready_aperture
         return State(Phase.GRASP) if ready else state
     if phase == Phase.GRASP:
         if target.touching_hand and seen.aperture >= plan.holding_aperture:

@@ -32,11 +32,12 @@ def test_the_action_values_are_the_messages():
                                                  for name in dir(msgs.task_t) if name.startswith("ACTION_")}
 
 
-def test_the_hand_closes_only_once_at_the_object_with_the_hand_open():
+def test_the_hand_closes_only_once_at_the_object_with_the_hand_open_or_preshaped():
     reach = State(Phase.REACH)
     assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.04, 0.0])) == Phase.REACH, "4 cm away"
-    assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.02, 0.0], aperture=0.5)) == Phase.REACH, "hand not open"
+    assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.02, 0.0], aperture=0.5)) == Phase.REACH, "hand half closed"
     assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.02, 0.0])) == Phase.GRASP
+    assert after(reach, LIFT, seen(CUBE_M + [0.0, 0.02, 0.0], aperture=0.2)) == Phase.GRASP, "preshaped"
 
 
 def test_a_grasp_holds_once_the_fingers_are_round_the_object_and_lifts_from_there():
