@@ -56,8 +56,15 @@ class Seen:
 
 @dataclass(frozen=True)
 class SeenObject:
-    position_m: np.ndarray  # (3,) object frame origin, world (the top grasp's grasp-frame position)
+    position_m: np.ndarray  # (3,) object frame origin, world
     touching_hand: bool
+    aim_height_m: float = 0.0  # the hand goes this far above the origin to hold it (from the top)
+
+    @property
+    def aim_m(self) -> np.ndarray:
+        """Where the subject puts the hand to hold the object: a person reaches for the part of an
+        object the fingers close on, not for its centre."""
+        return self.position_m + np.array([0.0, 0.0, self.aim_height_m])
 
 
 @dataclass(frozen=True)
@@ -119,7 +126,7 @@ def next_state(state: State, task: Task, seen: Seen, plan: Plan) -> State:
     if target is None:
         return state
     phase, hand = state.phase, seen.hand_m
-    to_object_m = float(np.linalg.norm(target.position_m - hand))
+    to_object_m = float(np.linalg.norm(target.aim_m - hand))
     if phase in _CARRYING and not target.touching_hand and to_object_m > plan.dropped_m:
         return State(Phase.REACH)
     if phase == Phase.REACH:
@@ -154,7 +161,7 @@ def goal_of(state: State, task: Task, seen: Seen, plan: Plan) -> Goal:
     if phase in (Phase.REACH, Phase.GRASP):
         if target is None:  # not in view: stay and wait for it
             return Goal(seen.hand_m, 0.0)
-        return Goal(target.position_m, 0.0 if phase == Phase.REACH else 1.0)
+        return Goal(target.aim_m, 0.0 if phase == Phase.REACH else 1.0)
     holding = min(seen.aperture + plan.holding_squeeze, 1.0)
     if task.action == Action.GRASP_LIFT and phase in (Phase.LIFT, Phase.HOLD):
         return Goal(state.lift_from_m + np.array([0.0, 0.0, task.lift_height_m]), holding)

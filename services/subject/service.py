@@ -13,12 +13,14 @@ with the same seed (``scripts/make_decoder.py --seed``) fits, and another day's 
 would. The bins' own randomness comes from the runtime's seeded generator.
 """
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from ait import msgs
 from ait.bci.population import PROFILES, Population, session, threshold_crossings
+from ait.model_library import ModelLibraryError, load_object
 from ait.robot import grasp_pose, jacobian, load_description
 from ait.runtime import Input, ParamError, Periodic, Service, param
 from ait.services.subject.control import ControlLaw, MotorNoise, intended_velocity
@@ -28,6 +30,17 @@ from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, T
 from ait.services.subject.sight import misjudged
 
 PROFILE_BY_NAME = {profile.name: profile for profile in PROFILES}
+
+
+@functools.cache
+def aim_height_m(type_name: str) -> float:
+    """How far above an object's origin a hand holds it from the top: its library grasp's height
+    (0 for a type the library does not have, or one without a grasp from above)."""
+    try:
+        grasps = load_object(type_name).grasps
+    except ModelLibraryError:
+        return 0.0
+    return max((g.position_m[2] for g in grasps if g.approach[2] < -0.9), default=0.0)
 PHASES = list(Phase)
 INT16_MAX = np.iinfo(np.int16).max
 
@@ -129,7 +142,8 @@ class Subject(Service):
         self.hand.push(msg.utime, float(np.mean(msg.inner)) / self.inner_max_rad)
 
     def on_truth(self, msg: msgs.sim_truth_t, now: int) -> None:
-        self.truth.push(msg.utime, {o.name: SeenObject(np.array(o.position), o.touching_hand) for o in msg.objects})
+        self.truth.push(msg.utime, {o.name: SeenObject(np.array(o.position), o.touching_hand, aim_height_m(o.type))
+                                    for o in msg.objects})
 
     # --- one bin ---------------------------------------------------------------------------------------
 

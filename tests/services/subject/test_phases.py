@@ -116,3 +116,10 @@ def test_an_object_out_of_view_is_waited_for():
     state, view = State(Phase.REACH), Seen(np.array([0.4, 0.0, 0.3]), 0.0, {})
     assert next_state(state, LIFT, view, PLAN) == state
     assert goal_of(state, LIFT, view, PLAN).position_m == pytest.approx(view.hand_m)
+
+
+def test_the_hand_goes_for_where_the_fingers_hold_the_object_not_its_centre():
+    cube = SeenObject(CUBE_M, False, aim_height_m=0.03)
+    view = Seen(CUBE_M + [0.0, 0.0, 0.03], 0.0, {"cube": cube})
+    assert goal_of(State(Phase.REACH), LIFT, view, PLAN).position_m == pytest.approx(CUBE_M + [0, 0, 0.03])
+    assert after(State(Phase.REACH), LIFT, view) == Phase.GRASP, "at the aim point: close"

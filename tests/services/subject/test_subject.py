@@ -10,7 +10,7 @@ from ait.runtime import Lockstep, ParamError
 from ait.services.decoder import Decoder
 from ait.services.decoder.service import DecoderParams
 from ait.services.subject import Subject
-from ait.services.subject.service import SubjectParams
+from ait.services.subject.service import SubjectParams, aim_height_m
 from tests.services.subject.conftest import CALIBRATION_SEED, NEUTRAL_RAD, StillArm
 
 DESCRIPTION = load_description()
@@ -145,3 +145,9 @@ def test_parameters_it_cannot_use_are_refused(params, message):
 def test_the_bin_rate_is_the_profiles():
     assert SubjectParams().bin_rate_hz == pytest.approx(1e6 / 30000)
     assert SubjectParams(profile="subject_2").bin_rate_hz == 50.0
+
+
+def test_the_subject_aims_at_the_library_grasp_from_above():
+    assert aim_height_m("cube_50mm") == pytest.approx(0.03) and aim_height_m("cube_25mm") == pytest.approx(0.015)
+    assert aim_height_m("ball_75mm") == 0.0, "held about its centre"
+    assert aim_height_m("release_platform") == 0.0 and aim_height_m("no_such_type") == 0.0
