@@ -10,7 +10,10 @@ fixed: false
 symmetry: {yaw_period_rad: 0.0, any_face_up: true}
 grasps:
   - name: top  # no side grasp: palm sideways at the ball's middle, the lower fingers meet the table
-    position_m: [0.0, 0.0, 0.0]
+    # 1 cm above the centre: closing from the centre, the fingertips met the table and pushed a
+    # compliant arm up, so they closed on the upper half and squeezed the ball out; from 0-2 cm the
+    # emulated hand held it through a lift
+    position_m: [0.0, 0.0, 0.01]
     orientation: [1.0, 0.0, 0.0, 0.0]  # palm down
     approach: [0.0, 0.0, -1.0]
     yaw_copies: 4
