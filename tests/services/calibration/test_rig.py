@@ -18,7 +18,9 @@ from ait.services.subject import Subject
 from ait.services.subject.service import SubjectParams
 from tests.services.subject.conftest import StillArm
 
-SHORT = ["--step1-targets", "3", "--step2-targets", "1", "--held-out-targets", "1"]
+# the shortest session that stays well posed: with 3 observation targets, some sessions' step-1 decoder
+# read the grasp too weakly to open the hand in step 2, whose grasp label was then constant (a singular fit)
+SHORT = ["--step1-targets", "4", "--step2-targets", "1", "--held-out-targets", "1"]
 
 
 def calibrate(out, seed: int = 4) -> None:

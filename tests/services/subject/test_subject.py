@@ -149,5 +149,5 @@ def test_the_bin_rate_is_the_profiles():
 
 def test_the_subject_aims_at_the_library_grasp_from_above():
     assert aim_height_m("cube_50mm") == pytest.approx(0.03) and aim_height_m("cube_25mm") == pytest.approx(0.015)
-    assert aim_height_m("ball_75mm") == 0.0, "held about its centre"
+    assert aim_height_m("ball_75mm") == pytest.approx(0.01), "held just above its centre"
     assert aim_height_m("release_platform") == 0.0 and aim_height_m("no_such_type") == 0.0
