@@ -30,6 +30,8 @@ from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, T
 from ait.services.subject.sight import misjudged
 
 PROFILE_BY_NAME = {profile.name: profile for profile in PROFILES}
+PHASES = list(Phase)
+INT16_MAX = np.iinfo(np.int16).max
 
 
 @functools.cache
@@ -41,8 +43,6 @@ def aim_height_m(type_name: str) -> float:
     except ModelLibraryError:
         return 0.0
     return max((g.position_m[2] for g in grasps if g.approach[2] < -0.9), default=0.0)
-PHASES = list(Phase)
-INT16_MAX = np.iinfo(np.int16).max
 
 
 @dataclass(frozen=True)
