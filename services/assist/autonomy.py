@@ -3,7 +3,8 @@ command, the objects perception sees and what the hand feels.
 
 Each cycle: the posterior over the objects (``intent``) picks G*; the capture envelopes of G*'s
 grasps that the arm can reach (``envelopes``, c_kin from the batched IK) give the automated pose A
-and the progress t; alpha follows from I = 1 - t (``arbitration``), unless the user has broken
+(of the cheapest grasp, or of the one the hand is headed for while it stays on offer) and the
+progress t; alpha follows from I = 1 - t (``arbitration``), unless the user has broken
 away; D = (1 - alpha) A + alpha U, with U the pose the user's velocity leads to. The servo's pose
 gain turns D into the blended twist (1 - alpha) k (A - E) + alpha v_u when U = E + v_u / k, which is
 why the look-ahead is the inverse of that gain. Without a goal, a grasp in reach or objects (stale
@@ -84,6 +85,7 @@ class Autonomy:
         self.hand = HandAssist(params.hand)
         self.breakaway = BreakAway(params.breakaway)
         self.start_m: np.ndarray | None = None  # S of the trajectory the posterior scores
+        self.headed_for: tuple[int, str] | None = None  # (track, grasp) of the last cycle's offer taken
         self._reach: dict[tuple[int, str], tuple[np.ndarray, bool]] = {}  # (track, grasp) -> (object position, c_kin = 0)
 
     def decide(self, hand2world: np.ndarray, q: np.ndarray, velocity_m_s: np.ndarray, grasp_velocity: float,
@@ -96,14 +98,16 @@ class Autonomy:
             return self._releasing(hand_m, grasp_velocity, hand_open, dt)
         goals = [] if holding or not objects else [o for o in objects if _grasps(o.type)]
         if not goals:
+            self.headed_for = None
             return self._unassisted(grasp_velocity, holding, hand_open, dt)
         posterior = goal_posterior(self.start_m, hand_m, np.array([g.position_m for g in goals]), self.params.cost_per_m)
         chosen = goals[int(np.argmax(posterior))]
         ids, probabilities = [g.track_id for g in goals], posterior.tolist()
         offers = self._offers(chosen, hand_m, hand_xyzw, q)
         if not offers:
+            self.headed_for = None
             return self._unassisted(grasp_velocity, holding, hand_open, dt, ids, probabilities, chosen.track_id)
-        envelope, grasp = offers[0]
+        envelope, grasp = self._kept(chosen.track_id, offers)
         t = min(max(progress(envelope, hand_m), 0.0), 1.0)
         broken = self._broken_away(velocity_m_s, envelope.grasp_m - hand_m, hand_m, dt)
         alpha = 1.0 if broken else arbitration_alpha(1.0 - t, self.params.slope, self.params.alpha_min)
@@ -115,6 +119,15 @@ class Autonomy:
                                 dt)
         return Decision(position, orientation, hand, ids, probabilities, chosen.track_id, envelope.name, inside, t,
                         alpha, broken)
+
+    def _kept(self, track_id: int, offers: list[tuple[Envelope, Grasp]]) -> tuple[Envelope, Grasp]:
+        """The grasp the hand is already headed for while it is still on offer, else the cheapest.
+        Near the grasp every turn of a cube's top grasp costs about nothing (c_tran = t is about 0
+        whatever c_rot), and a fresh choice each cycle flipped the wrist's target by a quarter turn
+        back and forth just as the hand closed."""
+        kept = next((offer for offer in offers if (track_id, offer[0].name) == self.headed_for), offers[0])
+        self.headed_for = (track_id, kept[0].name)
+        return kept
 
     def _over_release_area(self, hand_m: np.ndarray) -> bool:
         area = self.params.release_area_m

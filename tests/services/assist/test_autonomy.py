@@ -112,3 +112,27 @@ def test_above_the_release_area_a_plain_open_signal_holds_the_hand_and_releases(
     above = decide(assist, (0.5, -0.5, 0.2), velocity=(0.1, 0.0, 0.0), grasp=-0.5, holding=True)
     assert above.hand.state == msgs.assist_status_t.HAND_RELEASE
     np.testing.assert_allclose(above.position_m, [0.5, -0.5, 0.2]), "held where the user let go"
+
+
+def turned(position, yaw_rad: float) -> np.ndarray:
+    pose = hand_at(position)
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    pose[:3, :3] = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ pose[:3, :3]
+    return pose
+
+
+def test_the_grasp_headed_for_is_kept_while_on_offer_though_the_wrist_turns_toward_another():
+    """Near a cube's top every quarter turn of its grasp costs about nothing: choosing afresh each
+    cycle flipped the wrist's target back and forth as the hand closed."""
+    objects = [cube(1, 0.6, 0.0)]
+    near_top = (0.6, 0.0, 0.0375 + 0.03 + 0.02)
+    assist = autonomy()
+
+    def chosen(yaw_rad: float, a: Autonomy = assist) -> str:
+        return a.decide(turned(near_top, yaw_rad), NEUTRAL, np.zeros(3), 0.0, objects, False, True, DT).chosen_grasp
+
+    first = chosen(0.0)
+    assert {chosen(yaw) for yaw in np.linspace(0.0, np.pi / 2, 10)} == {first}
+    assert chosen(np.pi / 2, autonomy()) != first, "afresh, the turned wrist takes another"
+    decide(assist, (0.6, 0.5, 0.3), objects=objects)  # out of every envelope: the choice is let go
+    assert chosen(np.pi / 2) != first
