@@ -47,6 +47,7 @@ class HandAssist:
         self.open_signal = 0.0  # low-passed max(-grasp velocity, 0)
         self.squeeze = params.default_squeeze
         self.just_released = False  # the hand opened after a release in the last update
+        self.let_through = False  # the user's close went through at this envelope's grasp pose
 
     def update(self, grasp_velocity: float, grasp: Grasp | None, distance_m: float, holding: bool,
                hand_open: bool, dt: float, quick_release: bool = False) -> HandAction:
@@ -70,7 +71,12 @@ class HandAssist:
             self.state = Status.HAND_SQUEEZE
             return HandAction(self.state, Target.HAND_SQUEEZE, squeeze=self.squeeze)
         closing = grasp_velocity > p.close_threshold
-        if grasp is None or (closing and distance_m <= p.close_distance_m):
+        # once the close has gone through, the hand is the user's until it leaves the envelope or
+        # the user deliberately opens: a pause in closing is no call to open the fingers back to
+        # the preshape (they let go of a ball they had just caged)
+        self.let_through = grasp is not None and not opening and not self.just_released and (
+            self.let_through or (closing and distance_m <= p.close_distance_m))
+        if grasp is None or self.let_through:
             self.state = Status.HAND_USER
             return HandAction(self.state, Target.HAND_VELOCITY, velocity=grasp_velocity)
         self.squeeze = grasp.squeeze

@@ -2,10 +2,13 @@
 
 It reports what perception would, as perception would: the movable objects (not the fixtures,
 which perception takes for the scene), each detected with a probability per frame, its position
-and yaw perturbed by Gaussian noise, as the scene was ``latency_s`` ago; an object missed is kept,
+and yaw perturbed by Gaussian noise, as the scene was ``latency_s`` ago. Like perception's
+templates it sees every object standing upright, turned only about z and only within its yaw
+symmetry (a ball or a can: not at all), so a rolling ball's grasps do not roll with it; an object missed is kept,
 with the time it was last seen, for ``keep_s``. Track ids are stable per scene instance.
 """
 
+import math
 from collections import deque
 from dataclasses import dataclass
 
@@ -84,11 +87,22 @@ class SimObjects(Service):
         out.track_id = self.track_ids.setdefault(obj.name, len(self.track_ids))
         out.type = obj.type
         out.position = (np.array(obj.position) + p.position_noise_m * rng.standard_normal(3)).tolist()
-        turn = Rotation.from_euler("z", p.yaw_noise_rad * rng.standard_normal())
-        out.orientation = (turn * Rotation.from_quat(obj.orientation)).as_quat().tolist()
+        yaw = seen_yaw(obj.orientation, load_object(obj.type).symmetry.yaw_period_rad,
+                       p.yaw_noise_rad * rng.standard_normal())
+        out.orientation = Rotation.from_euler("z", yaw).as_quat().tolist()
         out.score = 1.0
         out.last_seen_utime = utime
         return out
+
+
+def seen_yaw(orientation_xyzw, yaw_period_rad: float, noise_rad: float) -> float:
+    """The yaw perception would fit: that of the object's axis after its most upright one (its x
+    axis when it stands upright), within one symmetry period; 0 when any yaw looks the same."""
+    axes = Rotation.from_quat(orientation_xyzw).as_matrix()  # columns: the object's axes in the world
+    up = int(np.argmax(np.abs(axes[2])))
+    side = axes[:, (up + 1) % 3]
+    yaw = math.atan2(side[1], side[0]) + noise_rad
+    return yaw % yaw_period_rad if yaw_period_rad else 0.0
 
 
 def _movable(type_name: str) -> bool:

@@ -59,3 +59,19 @@ def test_an_object_lost_from_the_hand_gives_the_hand_back():
     hand.update(0.5, None, np.inf, holding=True, hand_open=False, dt=DT)
     action = hand.update(0.0, None, np.inf, holding=False, hand_open=False, dt=DT)
     assert action.state == Status.HAND_USER and not hand.just_released
+
+
+def test_a_close_gone_through_keeps_the_hand_the_users_through_a_pause_until_a_deliberate_open():
+    """Back to the preshape at the first pause, the fingers let go of a ball they had just caged."""
+    hand = HandAssist(HandAssistParams(close_distance_m=0.02, release_threshold=0.4, release_time_constant_s=0.3))
+    hand.update(0.8, GRASP, 0.01, holding=False, hand_open=True, dt=DT)
+    for grasp_velocity in (0.1, 0.0, -0.3, 0.1):  # a pause and a brief swing toward open
+        action = hand.update(grasp_velocity, GRASP, 0.01, holding=False, hand_open=False, dt=DT)
+        assert (action.state, action.velocity) == (Status.HAND_USER, grasp_velocity)
+    for _ in range(25):  # 0.5 s of full open: the filtered signal passes 0.4
+        action = hand.update(-1.0, GRASP, 0.01, holding=False, hand_open=False, dt=DT)
+    assert (action.state, action.mode) == (Status.HAND_PRESHAPE, Target.HAND_PRESET)
+    hand.update(0.8, GRASP, 0.01, holding=False, hand_open=True, dt=DT)
+    action = hand.update(0.0, None, np.inf, holding=False, hand_open=True, dt=DT)  # out of the envelope
+    action = hand.update(0.0, GRASP, 0.01, holding=False, hand_open=True, dt=DT)  # and back in
+    assert action.state == Status.HAND_PRESHAPE

@@ -1,14 +1,17 @@
 """The simulation-only OBJECTS stand-in beside the emulator (lockstep, real PyBullet)."""
 
+import math
+
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.runtime import Lockstep, ParamError
 from ait.services.emulator import Emulator
 from ait.services.emulator.service import EmulatorParams
 from ait.services.sim_objects import SimObjects
-from ait.services.sim_objects.service import SimObjectsParams
+from ait.services.sim_objects.service import SimObjectsParams, seen_yaw
 
 
 def run(params: SimObjectsParams, seconds: float = 2.0, seed: int = 1):
@@ -56,3 +59,18 @@ def test_a_probability_outside_0_to_1_is_refused():
         sim.add(SimObjects, SimObjectsParams(detection_probability=1.5))
         with pytest.raises(ParamError, match="detection_probability must be in"):
             sim.start()
+
+
+def quaternion(euler: str, *angles_rad: float) -> np.ndarray:
+    return Rotation.from_euler(euler, angles_rad).as_quat()
+
+
+def test_objects_are_seen_upright_turned_within_their_symmetry_as_perception_fits_them():
+    quarter = math.pi / 2
+    assert seen_yaw(quaternion("z", 0.3), quarter, 0.0) == pytest.approx(0.3)
+    assert seen_yaw(quaternion("z", 2.0), quarter, 0.0) == pytest.approx(2.0 - quarter), "a cube: within a quarter"
+    assert seen_yaw(quaternion("z", 0.3), quarter, 0.05) == pytest.approx(0.35)
+    # tumbled onto a side face (x up), then turned 0.3 about the world's z: its y axis, at a yaw of
+    # a quarter turn and 0.3, is the level one after x
+    assert seen_yaw(quaternion("yz", -quarter, 0.3), quarter, 0.0) == pytest.approx(0.3)
+    assert seen_yaw(quaternion("xyz", 0.7, 1.1, 0.4), 0.0, 0.05) == 0.0, "a rolled ball: any yaw looks alike"
