@@ -73,6 +73,7 @@ class Arm:
     velocity_limits_rad_s: np.ndarray  # (7,)
     pid_torque_limits_n_m: np.ndarray  # (7,) the joint controller's share (gravity comes on top)
     motor_torque_limits_n_m: np.ndarray  # (7,) what the motors apply at most
+    rotor_inertia_kg_m2: np.ndarray  # (7,) each drive's inertia reflected to its joint
     home_rad: np.ndarray  # (7,) Barrett's folded pose
     neutral_rad: np.ndarray  # (7,) the experiments' start: the hand over the table, palm down
 
@@ -238,8 +239,8 @@ def _shape(field: _Field) -> Shape:
 
 def _arm(field: _Field) -> Arm:
     fields = field.mapping("j1_height_m", "dh", "position_limits_rad", "velocity_limits_rad_s",
-                           "pid_torque_limits_n_m", "motor_torque_limits_n_m", "home_rad", "neutral_rad",
-                           "links")
+                           "pid_torque_limits_n_m", "motor_torque_limits_n_m", "rotor_inertia_kg_m2", "home_rad",
+                           "neutral_rad", "links")
     limits = fields["position_limits_rad"].array((N_ARM_JOINTS, 2))
     for i, (lower, upper) in enumerate(limits):
         if lower >= upper:
@@ -251,6 +252,7 @@ def _arm(field: _Field) -> Arm:
         velocity_limits_rad_s=fields["velocity_limits_rad_s"].array((N_ARM_JOINTS,), positive=True),
         pid_torque_limits_n_m=fields["pid_torque_limits_n_m"].array((N_ARM_JOINTS,), positive=True),
         motor_torque_limits_n_m=fields["motor_torque_limits_n_m"].array((N_ARM_JOINTS,), positive=True),
+        rotor_inertia_kg_m2=fields["rotor_inertia_kg_m2"].array((N_ARM_JOINTS,), positive=True),
         home_rad=_pose(fields["home_rad"], limits),
         neutral_rad=_pose(fields["neutral_rad"], limits),
         links=tuple(_body(item) for item in fields["links"].items(N_ARM_JOINTS)),

@@ -38,6 +38,10 @@ arm:
   # controller's share plus the largest gravity load over the joint ranges with a 1 kg payload,
   # rounded up. An estimate: Barrett's peak joint torques are not in the references.
   motor_torque_limits_n_m: [30.0, 60.0, 30.0, 30.0, 10.0, 10.0, 6.0]
+  # Each motor's inertia as the joint feels it through its drive (rotor and gears times the ratio
+  # squared; Barrett, WAM Inertial Specifications AC-02). It is most of what the wrist's joints
+  # move: J7's link and the hand turn with about 3e-4 kg m^2 about J7, its drive as much again.
+  rotor_inertia_kg_m2: [0.205190, 0.094428, 0.094428, 0.034628, 0.001584, 0.001641, 0.000318]
   home_rad: [0.0, -1.9, 0.0, 3.14, 0.0, 0.0, 0.0]
   neutral_rad: [0.0, 0.5, 0.0, 2.0, 0.0, 0.64, 0.0]   # grasp frame at (0.52, 0, 0.40), palm down
   links:                      # link i in DH frame i

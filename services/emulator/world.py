@@ -71,6 +71,7 @@ class World:
         pybullet.setGravity(0, 0, -GRAVITY_M_S2, physicsClientId=self.client)
         self.robot: PybulletRobot = load_robot(self.client)
         self.robot.disable_default_motors()
+        self._add_rotor_inertia()
         finger = self.description.hand.finger
         for link in (link for links in self.robot.finger_links for link in links):
             pybullet.changeDynamics(self.robot.body, link, contactStiffness=finger.pad_stiffness_n_m,
@@ -93,6 +94,20 @@ class World:
 
     def close(self) -> None:
         pybullet.disconnect(self.client)
+
+    def _add_rotor_inertia(self) -> None:
+        """PyBullet has no joint armature: each drive's reflected inertia goes onto its link as a disk
+        on the joint axis, the full amount about the axis and half across it, which keeps the link a
+        rigid body (PyBullet's inverse dynamics refuses others); across, it adds at most half a
+        drive's inertia to the joints before it. The links' principal axes lie along their joint
+        axes, so the tensor stays diagonal. Without it the wrist's light modes took every finger
+        contact as a kick past their speed limits."""
+        for joint, rotor in zip(self.robot.arm_joints, self.description.arm.rotor_inertia_kg_m2):
+            axis = np.array(pybullet.getJointInfo(self.robot.body, joint, physicsClientId=self.client)[13])
+            inertia = np.array(pybullet.getDynamicsInfo(self.robot.body, joint, physicsClientId=self.client)[2])
+            disk = rotor * (1.0 + axis**2) / 2.0
+            pybullet.changeDynamics(self.robot.body, joint, localInertiaDiagonal=(inertia + disk).tolist(),
+                                    physicsClientId=self.client)
 
     # --- the robot ------------------------------------------------------------------------------------
 
