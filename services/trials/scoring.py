@@ -1,9 +1,10 @@
 """What happened in a trial, judged from the scene's truth: a small state machine, no I/O.
 
 The experimenter watches the object the trial is about (and, in the multi-object task, the ones it
-is not about). An object is *held* while it touches the hand, is off the table and the fingers press
-(the hand's pads, :func:`ait.robot.grip.fingers_touching`), and it *left the hand* once it no longer
-touches it. A let-go counts once it lasted ``let_go_s``, so a contact that flickers for a sample is no
+is not about). An object is *held* while it touches the hand, is off the table and either the
+fingers press (the hand's pads, :func:`ait.robot.grip.fingers_touching`) or the hand carries it up
+above ``reference_height_m``, standing on nothing (a small cube inside fully closed fingers presses
+no pad); it *left the hand* once it no longer touches it. A let-go counts once it lasted ``let_go_s``, so a contact that flickers for a sample is no
 drop; a grasp once the hold lasted ``grasp_s``, as an experimenter watching would call it: an
 object flicked up by closing fingers and out again at once was never grasped (nor dropped). Leaving the hand over the destination is a release, anywhere else a drop (within reach
 it may be grasped again; out of reach the trial fails, or in Box and Blocks the block is put back).
@@ -163,7 +164,9 @@ class Scorer:
     def _holding(self, t: float, name: str, seen: Seen, fingers_pressing: int) -> tuple[bool, bool]:
         """(held, changed at this sample) of the named object."""
         r = self.rules
-        now = seen.touching_hand and not seen.touching_table and fingers_pressing >= r.grip_fingers
+        bottom_m = self._bottom_m(seen)
+        carried = bottom_m >= r.reference_height_m and not self._on_destination(seen, bottom_m)
+        now = seen.touching_hand and not seen.touching_table and (fingers_pressing >= r.grip_fingers or carried)
         hold = self._holds.setdefault(name, _Hold())
         # once held it stays held until it leaves the hand (set on the platform, it touches no table)
         changed = hold.update(t, seen.touching_hand if hold.held else now, r.grasp_s, r.let_go_s)
@@ -179,7 +182,7 @@ class Scorer:
     def _target(self, t: float, seen: Seen, fingers_pressing: int) -> list[Event]:
         r, name = self.rules, self.rules.target
         held, changed = self._holding(t, name, seen, fingers_pressing)
-        bottom_m = seen.position_m[2] - r.rest_height_m - r.table_z_m
+        bottom_m = self._bottom_m(seen)
         events: list[Event] = []
         if changed and held:
             self._lifted = self._released = False
@@ -222,14 +225,23 @@ class Scorer:
         if seen.touching_table:
             self._released = False
             return [Event(E.EVENT_DROP, name, "fell off the destination")]
-        on_top = r.destination.over(seen.position_m) and abs(bottom_m - r.destination.top_z_m) < r.on_surface_m
-        if not on_top or np.linalg.norm(seen.velocity_m_s) > r.rest_speed_m_s or seen.touching_hand:
+        if not self._on_destination(seen, bottom_m) or np.linalg.norm(seen.velocity_m_s) > r.rest_speed_m_s or seen.touching_hand:
             self._rest_since_s = None
             return []
         self._rest_since_s = t if self._rest_since_s is None else self._rest_since_s
         if t - self._rest_since_s >= r.settle_s:
             return self._end(Event(E.EVENT_SUCCESS, name))
         return []
+
+
+    def _bottom_m(self, seen: Seen) -> float:
+        """The object's bottom above the table top."""
+        return float(seen.position_m[2] - self.rules.rest_height_m - self.rules.table_z_m)
+
+    def _on_destination(self, seen: Seen, bottom_m: float) -> bool:
+        """Standing on the platform's top (``place``)."""
+        r = self.rules
+        return r.destination.over(seen.position_m) and abs(bottom_m - r.destination.top_z_m) < r.on_surface_m
 
 
 @dataclass(frozen=True)

@@ -59,7 +59,7 @@ class TrialsParams:
     grasp_s: float = param(0.5, "a hold counts as a grasp once it lasted this long (a flick is none)")
     let_go_s: float = param(0.1, "a let-go counts once it lasted this long")
     contact_n: float = param(1.0, "a finger presses when its pad's force is at least this")
-    grip_fingers: int = param(2, "a hold needs this many fingers pressing")
+    grip_fingers: int = param(2, "a hold needs this many fingers pressing, unless the hand carries the object up")
     rest_s: float = param(0.3, "arat: at rest on the platform this long is a success")
     settle_s: float = param(1.0, "from the scene set to START: objects settle, the subject sees them")
     replace_s: float = param(1.0, "box_and_blocks: from the block put back to the next TRANSPORT")

@@ -72,6 +72,18 @@ def test_an_arat_object_carried_and_set_on_the_platform_is_a_success():
     assert 5.5 < summary.completion_s < 5.6, "at rest on the platform for rest_s after the release"
 
 
+def test_an_object_carried_up_in_closed_fingers_that_press_no_pad_is_held_but_not_one_touched_on_the_platform():
+    """A small cube inside fully closed fingers rests on them and presses no pad: carried up off the
+    table it is held all the same; a hand that touches it as it stands on the platform is not a grasp."""
+    up = START + [0.0, 0.0, 0.15]
+    run = (Run(rules()).hold(0.5, carried(START, START + [0, 0, 0.01], 0.5), fingers=0)
+           .hold(1.0, carried(START + [0, 0, 0.01], up, 0.5), fingers=0))
+    assert run.kinds() == [E.EVENT_GRASP, E.EVENT_LIFT]
+    assert run.events[0][1] > 0.5 + 0.5, "not while it was still low, in the hand but pressed by no pad"
+    run = Run(rules()).hold(2.0, Seen(ON_PLATFORM, STILL, touching_hand=True, touching_table=False), fingers=0)
+    assert run.kinds() == []
+
+
 def test_pushing_the_object_over_the_table_or_a_flicker_of_contact_is_no_grasp():
     pushed = Seen(START, np.array([0.1, 0.0, 0.0]), touching_hand=True, touching_table=True)
     run = Run(rules()).hold(1.0, pushed).hold(DT * 3, in_hand(START + [0, 0, 0.01])).hold(1.0, on_table())
