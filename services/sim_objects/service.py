@@ -4,8 +4,9 @@ It reports what perception would, as perception would: the movable objects (not 
 which perception takes for the scene), each detected with a probability per frame, its position
 and yaw perturbed by Gaussian noise, as the scene was ``latency_s`` ago. Like perception's
 templates it sees every object standing upright, turned only about z and only within its yaw
-symmetry (a ball or a can: not at all), so a rolling ball's grasps do not roll with it; an object missed is kept,
-with the time it was last seen, for ``keep_s``. Track ids are stable per scene instance.
+symmetry (a ball or a can: not at all), so a rolling ball's grasps do not roll with it. An object
+missed is kept, with the time it was last seen, for ``keep_s``. Track ids are stable per scene
+instance.
 """
 
 import math

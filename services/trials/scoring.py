@@ -4,10 +4,12 @@ The experimenter watches the object the trial is about (and, in the multi-object
 is not about). An object is *held* while it touches the hand, is off the table and either the
 fingers press (the hand's pads, :func:`ait.robot.grip.fingers_touching`) or the hand carries it up
 above ``reference_height_m``, standing on nothing (a small cube inside fully closed fingers presses
-no pad); it *left the hand* once it no longer touches it. A let-go counts once it lasted ``let_go_s``, so a contact that flickers for a sample is no
-drop; a grasp once the hold lasted ``grasp_s``, as an experimenter watching would call it: an
-object flicked up by closing fingers and out again at once was never grasped (nor dropped). Leaving the hand over the destination is a release, anywhere else a drop (within reach
-it may be grasped again; out of reach the trial fails, or in Box and Blocks the block is put back).
+no pad); it *left the hand* once it no longer touches it. A let-go counts once it lasted
+``let_go_s``, so a contact that flickers for a sample is no drop; a grasp once the hold lasted
+``grasp_s``, as an experimenter watching would call it: an object flicked up by closing fingers and
+out again at once was never grasped (nor dropped). Leaving the hand over the destination is a
+release, anywhere else a drop (within reach it may be grasped again; out of reach the trial fails,
+or in Box and Blocks the block is put back).
 The goals:
 
 - ``place`` (ARAT): the object comes to rest on the platform: SUCCESS;
@@ -225,7 +227,8 @@ class Scorer:
         if seen.touching_table:
             self._released = False
             return [Event(E.EVENT_DROP, name, "fell off the destination")]
-        if not self._on_destination(seen, bottom_m) or np.linalg.norm(seen.velocity_m_s) > r.rest_speed_m_s or seen.touching_hand:
+        moving = np.linalg.norm(seen.velocity_m_s) > r.rest_speed_m_s
+        if not self._on_destination(seen, bottom_m) or moving or seen.touching_hand:
             self._rest_since_s = None
             return []
         self._rest_since_s = t if self._rest_since_s is None else self._rest_since_s
