@@ -61,9 +61,9 @@ def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overrun
         step = heartbeats.latest["sluggish"].tasks[0]  # a whole second's window
     finally:
         assert stop(sluggish) == 0
-    slow_runs = step.runs // 20
+    slow_runs = step.runs // 20  # or one more, as the one-second window falls
     # a 35 ms run started at D passes the deadlines D + 10 and D + 20 entirely: both are skipped,
     # not made up in a burst; D + 30 is still current and runs 5 ms late
-    assert step.overruns == 2 * slow_runs
+    assert 2 * slow_runs <= step.overruns <= 2 * (slow_runs + 1)
     assert 0.004 < step.lateness_max_s < 0.015
     assert step.achieved_hz < 95

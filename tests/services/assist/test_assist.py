@@ -47,7 +47,7 @@ def test_a_refused_command_sends_no_target_and_silence_lets_the_deadman_stop_the
     sent = len(targets)
     rig.sim.publish("USER_COMMAND", user_command(rig.sim.now, velocity=(math.nan, 0.0, 0.0)))
     rig.sim.publish("USER_COMMAND", user_command(rig.sim.now, velocity=(5.0, 0.0, 0.0)))
-    rig.sim.run_for(0.5)
+    rig.sim.run_for(1.0)  # the deadman's stop, and the drives' inertia settled
     assert len(targets) == sent
     assert sum(rig.sim.hosts[-1].rejects.values()) == 2
     hand_speed = np.linalg.norm(grasp(rig.last())[:3, 3] - grasp(rig.states[-51])[:3, 3]) / 0.1

@@ -74,7 +74,7 @@ def test_the_same_seed_writes_the_same_decoder_bit_for_bit(short_run, tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("profile", [SUBJECT_1, SUBJECT_2], ids=lambda p: p.name)
+@pytest.mark.parametrize("profile", [SUBJECT_1, pytest.param(SUBJECT_2, marks=pytest.mark.long)], ids=lambda p: p.name)
 def test_a_full_calibration_decodes_held_out_reaches(profile, tmp_path):
     """r of 0.3-0.85 per translation axis: the cursor model's step 2 gives 0.44-0.68 on these
     implants (simulate_calibration, seed 0); below 0.3 a subject could not reach the targets, above
