@@ -112,8 +112,8 @@ class Fields:
             raise self.error(key, f"expected one of {', '.join(options)}, got {value!r}")
         return value
 
-    def flag(self, key: str) -> bool:
-        value = self._raw(key, REQUIRED)
+    def flag(self, key: str, default=REQUIRED) -> bool:
+        value = self._raw(key, default)
         if not isinstance(value, bool):
             raise self.error(key, f"expected true or false, got {value!r}")
         return value

@@ -85,7 +85,7 @@ class Preshape:
     f1_rad: float  # inner-link angles: 0 open .. 2.443
     f2_rad: float
     f3_rad: float
-    spread_rad: float  # 0: F1 beside F2, both facing F3 .. pi: F1 facing F2
+    spread_rad: float  # 0: F1 beside F2, both facing F3; pi/2: F1 facing F2; pi: both beside F3
 
 
 @dataclass(frozen=True)
@@ -101,6 +101,14 @@ class Grasp:
     cone: CaptureCone
     preshape: Preshape
     squeeze: float  # 0..1, fraction of the hand's effort that holds the object
+    # F1 and F2 close on each other and the thumb stays at its preshape: an object smaller than the
+    # gap between F1 and F2 side by side slips between them when they close against the thumb
+    pinch: bool
+
+    @property
+    def still_fingers(self) -> tuple[bool, bool, bool]:
+        """F1, F2, F3: the fingers that closing and squeezing leave at the preshape."""
+        return False, False, self.pinch
 
     @property
     def launch_point_m(self) -> Vec3:
@@ -293,6 +301,7 @@ def _grasp(grasp: Fields, links: list[str]) -> Grasp:
         cone=_cone(grasp.mapping("cone")),
         preshape=_preshape(grasp.mapping("preshape")),
         squeeze=grasp.number("squeeze", FRACTION),
+        pinch=grasp.flag("pinch", default=False),
     )
 
 

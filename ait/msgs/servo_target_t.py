@@ -14,11 +14,11 @@ class servo_target_t(object):
     commanded separately, each as hold, velocity or pose. End-effector frame = the hand's grasp frame.
     """
 
-    __slots__ = ["utime", "cause_utime", "translation_mode", "rotation_mode", "position", "orientation", "linear_velocity", "angular_velocity", "max_linear_speed", "max_angular_speed", "hand_mode", "hand_velocity", "hand_preset", "squeeze", "compliance_profile"]
+    __slots__ = ["utime", "cause_utime", "translation_mode", "rotation_mode", "position", "orientation", "linear_velocity", "angular_velocity", "max_linear_speed", "max_angular_speed", "hand_mode", "hand_velocity", "hand_preset", "squeeze", "hand_finger_still", "compliance_profile"]
 
-    __typenames__ = ["int64_t", "int64_t", "int8_t", "int8_t", "double", "double", "double", "double", "double", "double", "int8_t", "double", "double", "double", "string"]
+    __typenames__ = ["int64_t", "int64_t", "int8_t", "int8_t", "double", "double", "double", "double", "double", "double", "int8_t", "double", "double", "double", "boolean", "string"]
 
-    __dimensions__ = [None, None, None, None, [3], [4], [3], [3], None, None, None, None, [4], None, None]
+    __dimensions__ = [None, None, None, None, [3], [4], [3], [3], None, None, None, None, [4], None, [3], None]
 
     TARGET_HOLD = 0
     """ stop and hold the current value """
@@ -120,6 +120,13 @@ class servo_target_t(object):
         LCM Type: double
         """
 
+        self.hand_finger_still = [ False for dim0 in range(3) ]
+        """
+        HAND_VELOCITY, HAND_SQUEEZE: per finger (F1, F2, F3), true leaves it where it is and moves
+        only the others (a pinch keeps the thumb out of the way); all false moves every finger
+        LCM Type: boolean[3]
+        """
+
         self.compliance_profile = ""
         """
         model-library compliance profile ("free", "grasp", ...)
@@ -142,6 +149,7 @@ class servo_target_t(object):
         buf.write(struct.pack(">ddbd", self.max_linear_speed, self.max_angular_speed, self.hand_mode, self.hand_velocity))
         buf.write(struct.pack('>4d', *self.hand_preset[:4]))
         buf.write(struct.pack(">d", self.squeeze))
+        buf.write(struct.pack('>3b', *self.hand_finger_still[:3]))
         __compliance_profile_encoded = self.compliance_profile.encode('utf-8')
         buf.write(struct.pack('>I', len(__compliance_profile_encoded)+1))
         buf.write(__compliance_profile_encoded)
@@ -168,6 +176,7 @@ class servo_target_t(object):
         self.max_linear_speed, self.max_angular_speed, self.hand_mode, self.hand_velocity = struct.unpack(">ddbd", buf.read(25))
         self.hand_preset = struct.unpack('>4d', buf.read(32))
         self.squeeze = struct.unpack(">d", buf.read(8))[0]
+        self.hand_finger_still = [bool(x) for x in struct.unpack('>3b', buf.read(3))]
         __compliance_profile_len = struct.unpack('>I', buf.read(4))[0]
         self.compliance_profile = buf.read(__compliance_profile_len)[:-1].decode('utf-8', 'replace')
         return self
@@ -175,7 +184,7 @@ class servo_target_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if servo_target_t in parents: return 0
-        tmphash = (0xc3e22dbcca05e428) & 0xffffffffffffffff
+        tmphash = (0x4d4cd7f2b357a976) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -7,3 +7,14 @@ def fingers_touching(hand: msgs.hand_state_t, contact_n: float) -> int:
     """The fingers whose pad presses with at least ``contact_n``. Not the breakaway flags: a clutch stays
     broken away while its motor closes, also once the object has slipped out of the hand."""
     return sum(force >= contact_n for force in hand.pad_force[1:])
+
+
+def fingers_gripping(hand: msgs.hand_state_t, before: msgs.hand_state_t | None, contact_n: float,
+                     stall_rad_s: float) -> int:
+    """The fingers that press with at least ``contact_n`` and have stopped closing (inner link slower
+    than ``stall_rad_s`` since ``before``, an earlier reading): a pinch's fingertips sweep along the
+    table under a small object, pressing their pads on it, and that is no grip yet."""
+    dt = 0.0 if before is None else (hand.utime - before.utime) / 1e6
+    closing = [(now - then) / dt > stall_rad_s for now, then in zip(hand.inner, before.inner)] if dt > 0.0 \
+        else [False] * 3
+    return sum(force >= contact_n and not moving for force, moving in zip(hand.pad_force[1:], closing))

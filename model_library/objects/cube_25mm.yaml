@@ -4,9 +4,11 @@ geometry:
   - {shape: box, size_m: [0.025, 0.025, 0.025]}
 mass_kg: 0.01016
 grasps:
-  # the grasp frame 1.5 cm above the centre, not the other cubes' 3: only from that low did the
-  # emulated hand's fingertips close below the cube's top edge and hold it through a lift (preshapes
-  # 0.2-0.4 rad; at 2-3 cm they pushed it or closed over it); the preshape leaves the fingertips
-  # about 5 mm above the table there, so a compliant arm is not stopped short by them
-  - {name: top, position_m: [0.0, 0.0, 0.015], preshape: {f1_rad: 0.3, f2_rad: 0.3, f3_rad: 0.3, spread_rad: 0.0},
-     squeeze: 0.3}
+  # A pinch: F1 and F2 turned to face each other (spread pi/2) close on two faces, and the thumb
+  # stays open. Side by side, F1 and F2 leave a 3 cm gap between their pads; closed against the
+  # thumb, the cube slipped into it and was pushed out. The fingertips curl under the cube's lower
+  # edges as they close and lift it a little. With the grasp frame 3-4 cm above the centre and the
+  # preshape 0.6-0.7 rad, the emulated hand held it through a lift from 1 cm off centre either way
+  # (tests/services/emulator/test_grasp.py); the preshape leaves the fingertips clear of the table.
+  - {name: top, position_m: [0.0, 0.0, 0.035], pinch: true,
+     preshape: {f1_rad: 0.6, f2_rad: 0.6, f3_rad: 0.0, spread_rad: 1.5707963}, squeeze: 0.3}

@@ -24,6 +24,9 @@ class HandAssistParams:
     default_squeeze: float = 0.5  # for an object closed on outside any envelope
 
 
+ALL_FINGERS_MOVE = (False, False, False)
+
+
 @dataclass(frozen=True)
 class HandAction:
     state: int  # ASSIST_STATUS HAND_*
@@ -31,6 +34,7 @@ class HandAction:
     velocity: float = 0.0  # -1 .. 1 (HAND_VELOCITY)
     preset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # F1, F2, F3, spread (HAND_PRESET)
     squeeze: float = 0.0  # HAND_SQUEEZE
+    still: tuple[bool, bool, bool] = ALL_FINGERS_MOVE  # F1, F2, F3 left where they are (VELOCITY, SQUEEZE)
 
 
 def preset_of(grasp: Grasp) -> tuple[float, float, float, float]:
@@ -46,6 +50,9 @@ class HandAssist:
         self.state = Status.HAND_USER
         self.open_signal = 0.0  # low-passed max(-grasp velocity, 0)
         self.squeeze = params.default_squeeze
+        # the last preshape's fingers that closing leaves still: a pinch's thumb stays out of the way
+        # while F1 and F2 face each other, also when the user breaks away and closes on their own
+        self.still = ALL_FINGERS_MOVE
         self.just_released = False  # the hand opened after a release in the last update
         self.let_through = False  # the user's close went through at this envelope's grasp pose
 
@@ -69,7 +76,7 @@ class HandAssist:
         elif holding and (self.state == Status.HAND_SQUEEZE or grasp_velocity >= 0.0):
             # closed on an object: hold it through the decoder's swings until a deliberate release
             self.state = Status.HAND_SQUEEZE
-            return HandAction(self.state, Target.HAND_SQUEEZE, squeeze=self.squeeze)
+            return HandAction(self.state, Target.HAND_SQUEEZE, squeeze=self.squeeze, still=self.still)
         closing = grasp_velocity > p.close_threshold
         # once the close has gone through, the hand is the user's until it leaves the envelope or
         # the user deliberately opens: a pause in closing is no call to open the fingers back to
@@ -78,7 +85,7 @@ class HandAssist:
             self.let_through or (closing and distance_m <= p.close_distance_m))
         if grasp is None or self.let_through:
             self.state = Status.HAND_USER
-            return HandAction(self.state, Target.HAND_VELOCITY, velocity=grasp_velocity)
-        self.squeeze = grasp.squeeze
+            return HandAction(self.state, Target.HAND_VELOCITY, velocity=grasp_velocity, still=self.still)
+        self.squeeze, self.still = grasp.squeeze, grasp.still_fingers
         self.state = Status.HAND_CLOSE_SUPPRESSED if closing else Status.HAND_PRESHAPE
         return HandAction(self.state, Target.HAND_PRESET, preset=preset_of(grasp))

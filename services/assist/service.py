@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.robot import grasp_pose, load_description
-from ait.robot.grip import fingers_touching
+from ait.robot.grip import fingers_gripping, fingers_touching
 from ait.runtime import Input, ParamError, Service, param
 from ait.services.assist.arbitration import BreakAwayParams
 from ait.services.assist.autonomy import Autonomy, AutonomyParams, Decision, SeenObject
@@ -43,6 +43,7 @@ class AssistParams:
     objects_timeout_s: float = param(1.0, "OBJECTS older than this count as none")
     contact_n: float = param(1.0, "a finger touches the object when its pad presses this hard")
     grip_fingers: int = param(2, "the hand holds an object when this many fingers touch it")
+    stall_rad_s: float = param(0.3, "rad/s, a touching finger grips once its inner link closes slower than this")
     close_distance_m: float = param(0.02, "the user's close is let through once the hand is this close to the grasp")
     release_threshold: float = param(0.4, "low-passed open signal that releases a held object")
     release_time_constant_s: float = param(0.3, "time constant of the release signal's low-pass")
@@ -88,6 +89,7 @@ class Assist(Service):
         self.autonomy = Autonomy(_autonomy_params(p), self.description, orientation, limits[:, 0], limits[:, 1])
         self.q: np.ndarray | None = None
         self.hand_state: msgs.hand_state_t | None = None
+        self.hand_at_command: msgs.hand_state_t | None = None  # at the last command: is the hand still closing?
         self.objects: list[SeenObject] | None = None
         self.objects_us = 0
         self.last_command_us: int | None = None
@@ -112,8 +114,9 @@ class Assist(Service):
             self.ctx.publish("SERVO_TARGET", direct_target(msg, self.wrist, self.params.compliance_profile, now))
             self.ctx.publish("ASSIST_STATUS", direct_status(msg, now))
             return
+        holding, self.hand_at_command = self._holding(), self.hand_state
         decision = self.autonomy.decide(grasp_pose(self.description, self.q), self.q, np.array(msg.velocity),
-                                        msg.grasp_velocity, self._fresh_objects(now), self._holding(),
+                                        msg.grasp_velocity, self._fresh_objects(now), holding,
                                         self._hand_open(), dt)
         self.ctx.metrics["assisted"] += decision.position_m is not None
         self.ctx.publish("SERVO_TARGET", self._target(msg, decision, now))
@@ -125,8 +128,14 @@ class Assist(Service):
         return self.objects
 
     def _holding(self) -> bool:
-        hand = self.hand_state
-        return hand is not None and fingers_touching(hand, self.params.contact_n) >= self.params.grip_fingers
+        """A grip begins once the pressing fingers stop closing, and lasts while they press: a held
+        object slipping in the fingers lets them close a little, and is still held."""
+        hand, p = self.hand_state, self.params
+        if hand is None:
+            return False
+        if self.autonomy.hand.state == msgs.assist_status_t.HAND_SQUEEZE:
+            return fingers_touching(hand, p.contact_n) >= p.grip_fingers
+        return fingers_gripping(hand, self.hand_at_command, p.contact_n, p.stall_rad_s) >= p.grip_fingers
 
     def _hand_open(self) -> bool:
         hand = self.hand_state
@@ -145,6 +154,7 @@ class Assist(Service):
         hand = decision.hand
         target.hand_mode, target.hand_velocity = hand.mode, hand.velocity
         target.hand_preset, target.squeeze = list(hand.preset), hand.squeeze
+        target.hand_finger_still = list(hand.still)
         return target
 
 

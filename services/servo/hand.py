@@ -22,7 +22,8 @@ class HandMotors:
 def hand_motors(target: Target | None, finger_speed_rad_s: float) -> HandMotors:
     """KEEP (or no target): every motor holds; VELOCITY: the fingers at hand_velocity x full speed;
     PRESET: every motor to its preset; SQUEEZE: the fingers close at full speed with the effort
-    ``squeeze``, which is what they keep pressing with once they touch."""
+    ``squeeze``, which is what they keep pressing with once they touch. In VELOCITY and SQUEEZE,
+    the fingers marked still hold where they are, and the spread always does."""
     mode = Target.HAND_KEEP if target is None else target.hand_mode
     if mode == Target.HAND_PRESET:
         return HandMotors((POSITION,) * 4, tuple(target.hand_preset), (FULL_EFFORT,) * 4)
@@ -30,5 +31,7 @@ def hand_motors(target: Target | None, finger_speed_rad_s: float) -> HandMotors:
         return HandMotors((IDLE,) * 4, (0.0,) * 4, (FULL_EFFORT,) * 4)
     speed, effort = ((target.hand_velocity * finger_speed_rad_s, FULL_EFFORT) if mode == Target.HAND_VELOCITY
                      else (finger_speed_rad_s, target.squeeze))
-    return HandMotors((VELOCITY, VELOCITY, VELOCITY, IDLE), (speed, speed, speed, 0.0),
-                      (effort, effort, effort, FULL_EFFORT))
+    still = tuple(target.hand_finger_still)
+    return HandMotors((*(IDLE if s else VELOCITY for s in still), IDLE),
+                      (*(0.0 if s else speed for s in still), 0.0),
+                      (*(FULL_EFFORT if s else effort for s in still), FULL_EFFORT))

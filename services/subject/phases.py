@@ -50,8 +50,9 @@ class Seen:
     """The scene as the subject saw it a visual delay ago."""
 
     hand_m: np.ndarray  # (3,) grasp-frame position, world
-    aperture: float  # 0 open .. 1 closed (mean inner finger angle over its range)
+    aperture: float  # 0 open .. 1 closed (see hand_aperture)
     objects: dict[str, "SeenObject"]
+    still_s: float = 0.0  # how long the hand has stayed put (sight.Stillness)
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,10 @@ class Plan:
     rest_m: tuple[float, float, float]  # RETURN: where the hand goes (the neutral pose's grasp frame)
     at_object_m: float = 0.03  # close enough to start closing the hand
     off_object_m: float = 0.06  # the hand drifted this far while closing: open and reach again
+    # a hand that stays put this long, nearer the object than off_object_m, is as near as it will
+    # get (held there by the assistance, or stopped by the table): close it. Misjudging its depth, the
+    # subject saw a hand held at a pinch's grasp pose as not yet at the object and never closed it
+    stayed_s: float = 1.0
     arrived_m: float = 0.03  # at a lift height or over a destination
     dropped_m: float = 0.08  # the object this far from the hand and not touching it: it fell
     open_aperture: float = 0.15  # the hand counts as open below this (let go of an object)
@@ -114,6 +119,12 @@ FIRST_PHASE = {Action.REST: Phase.REST, Action.WATCH: Phase.WATCH, Action.REACH:
 _CARRYING = (Phase.LIFT, Phase.TRANSPORT, Phase.HOLD)  # with the object in the hand
 
 
+def hand_aperture(inner_rad, inner_max_rad: float) -> float:
+    """How closed the hand looks, 0 open .. 1 closed: the mean inner angle of its two most closed
+    fingers over their range. A pinch leaves the thumb open; it looks closed when F1 and F2 are."""
+    return float(np.mean(sorted(inner_rad)[1:])) / inner_max_rad
+
+
 def first_state(task: Task) -> State:
     return State(FIRST_PHASE[task.action])
 
@@ -130,7 +141,8 @@ def next_state(state: State, task: Task, seen: Seen, plan: Plan) -> State:
     if phase in _CARRYING and not target.touching_hand and to_object_m > plan.dropped_m:
         return State(Phase.REACH)
     if phase == Phase.REACH:
-        ready = to_object_m < plan.at_object_m and seen.aperture < plan.ready_aperture
+        near = to_object_m < plan.at_object_m or to_object_m < plan.off_object_m and seen.still_s >= plan.stayed_s
+        ready = near and seen.aperture < plan.ready_aperture
         return State(Phase.GRASP) if ready else state
     if phase == Phase.GRASP:
         if target.touching_hand and seen.aperture >= plan.holding_aperture:

@@ -21,13 +21,14 @@ import numpy as np
 from ait import msgs
 from ait.bci.population import PROFILES, Population, session, threshold_crossings
 from ait.model_library import ModelLibraryError, load_object
+from ait.model_library.geometry import bounding_box
 from ait.robot import grasp_pose, jacobian, load_description
 from ait.runtime import Input, ParamError, Periodic, Service, param
 from ait.services.subject.control import ControlLaw, MotorNoise, intended_velocity
 from ait.services.subject.delay import DelayLine
 from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, Task, first_state, goal_of, \
-    next_state
-from ait.services.subject.sight import misjudged
+    hand_aperture, next_state
+from ait.services.subject.sight import Stillness, misjudged
 
 PROFILE_BY_NAME = {profile.name: profile for profile in PROFILES}
 PHASES = list(Phase)
@@ -36,13 +37,19 @@ INT16_MAX = np.iinfo(np.int16).max
 
 @functools.cache
 def aim_height_m(type_name: str) -> float:
-    """How far above an object's origin a hand holds it from the top: its library grasp's height
-    (0 for a type the library does not have, or one without a grasp from above)."""
+    """How far above an object's origin the subject holds the hand to grasp it from the top, the way
+    a user's own close shuts every finger: the height of the library's grasp from above that closes
+    them all; for an object only pinched from above, its top (the assistance's pinch is no way the
+    user's own hand closes); 0 for a type the library does not have, or one without a grasp from above."""
     try:
-        grasps = load_object(type_name).grasps
+        model = load_object(type_name)
     except ModelLibraryError:
         return 0.0
-    return max((g.position_m[2] for g in grasps if g.approach[2] < -0.9), default=0.0)
+    from_above = [g for g in model.grasps if g.approach[2] < -0.9]
+    whole_hand = [g.position_m[2] for g in from_above if not g.pinch]
+    if whole_hand or not from_above:
+        return max(whole_hand, default=0.0)
+    return float(bounding_box(model)[1][2])
 
 
 @dataclass(frozen=True)
@@ -58,6 +65,7 @@ class SubjectParams:
                                        "at each reach")
     max_depth_error_m: float = param(0.025, "misjudgments stop here: a gap wider than this is seen for what "
                                             "it is (below the 3 cm at which the subject starts closing)")
+    still_radius_m: float = param(0.01, "the seen hand stays put while it keeps within this of where it stopped")
     gain_per_s: float = param(2.5, "intended speed per m from the goal (m/s per m)")
     max_speed_m_s: float = param(0.15, "the intended speed's ceiling")
     damping: float = param(0.3, "share of the seen velocity intended against it (braking)")
@@ -122,6 +130,7 @@ class Subject(Service):
         self.task = Task(Action.REST)
         self.state = first_state(self.task)
         self.depth_error_m = 0.0  # this attempt's misjudgment of the hand's depth
+        self.stillness = Stillness(p.still_radius_m)
         self.bin_index = 0
         self.ctx.metrics.update(bins=0, phase=0, step_ms=0.0, depth_error_m=0.0)
         self.ctx.log.info("subject: %s (%d channels, %g ms bins), session %d", self.profile.name,
@@ -139,7 +148,7 @@ class Subject(Service):
         self.arm.push(msg.utime, ArmView(np.array(msg.position), np.array(msg.velocity)))
 
     def on_hand_state(self, msg: msgs.hand_state_t, now: int) -> None:
-        self.hand.push(msg.utime, float(np.mean(msg.inner)) / self.inner_max_rad)
+        self.hand.push(msg.utime, hand_aperture(msg.inner, self.inner_max_rad))
 
     def on_truth(self, msg: msgs.sim_truth_t, now: int) -> None:
         self.truth.push(msg.utime, {o.name: SeenObject(np.array(o.position), o.touching_hand, aim_height_m(o.type))
@@ -170,7 +179,7 @@ class Subject(Service):
             return self.noise(self.params.observation_engagement * np.append(velocity_m_s, grasp))
         hand_m = misjudged(grasp_pose(self.description, arm.position_rad)[:3, 3], self.params.seat_m,
                            self.depth_error_m)
-        seen = Seen(hand_m, aperture, self.truth.at(seen_at) or {})
+        seen = Seen(hand_m, aperture, self.truth.at(seen_at) or {}, self.stillness.update(hand_m, seen_at / 1e6))
         was = self.state.phase
         self.state = next_state(self.state, self.task, seen, self.plan)
         if self.state.phase == Phase.REACH and was != Phase.REACH:

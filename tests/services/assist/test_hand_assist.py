@@ -75,3 +75,22 @@ def test_a_close_gone_through_keeps_the_hand_the_users_through_a_pause_until_a_d
     action = hand.update(0.0, None, np.inf, holding=False, hand_open=True, dt=DT)  # out of the envelope
     action = hand.update(0.0, GRASP, 0.01, holding=False, hand_open=True, dt=DT)  # and back in
     assert action.state == Status.HAND_PRESHAPE
+
+
+def test_a_pinch_closes_and_squeezes_with_the_thumb_left_at_its_preshape():
+    pinch = load_object("cube_25mm").grasps[0]
+    assert pinch.pinch and pinch.preshape.f3_rad == 0.0
+    hand = HandAssist(HandAssistParams(close_distance_m=0.02))
+    assert hand.update(0.0, pinch, 0.1, holding=False, hand_open=True, dt=DT).preset == preset_of(pinch)
+    action = hand.update(0.8, pinch, 0.01, holding=False, hand_open=True, dt=DT)
+    assert (action.mode, action.velocity, action.still) == (Target.HAND_VELOCITY, 0.8, (False, False, True))
+    action = hand.update(0.8, pinch, 0.01, holding=True, hand_open=False, dt=DT)
+    assert (action.mode, action.squeeze, action.still) == (Target.HAND_SQUEEZE, pinch.squeeze, (False, False, True))
+    hand.update(0.0, None, np.inf, holding=False, hand_open=False, dt=DT)  # dropped, out of the envelope
+    action = hand.update(0.8, None, np.inf, holding=False, hand_open=False, dt=DT)
+    assert (action.mode, action.still) == (Target.HAND_VELOCITY, (False, False, True)), \
+        "F1 and F2 still face each other: the thumb stays out of the user's own close"
+    action = hand.update(0.0, GRASP, 0.1, holding=False, hand_open=True, dt=DT)
+    hand.update(0.8, GRASP, 0.01, holding=False, hand_open=True, dt=DT)
+    assert hand.update(0.8, GRASP, 0.01, holding=False, hand_open=True, dt=DT).still == (False, False, False), \
+        "the next preshape brings the thumb back"

@@ -1,5 +1,5 @@
 """The hand closes on a 5 cm cube, the TorqueSwitch breaks away, the cube is lifted, and the wrist
-F/T reads its weight; the model library's ball grasp holds the ball through a lift."""
+F/T reads its weight; the model library's ball grasp and small-cube pinch hold through a lift."""
 
 import numpy as np
 import pytest
@@ -8,7 +8,9 @@ from scipy.spatial.transform import Rotation
 from ait import msgs
 from ait.model_library import load_object
 from ait.robot import grasp_pose, load_description
+from ait.services.assist.hand_assist import preset_of
 from ait.services.emulator.service import EmulatorParams
+from ait.services.servo.hand import hand_motors
 from tests.fixtures.ik import grasp_ik
 from tests.fixtures.services import JointHold
 from tests.services.emulator.conftest import build_rig
@@ -105,30 +107,56 @@ def test_the_wrist_sensor_reads_the_cubes_weight_at_rest(holding):
     assert force_world[2] == pytest.approx(-weight, rel=0.10)  # the cube pulls down
 
 
-def test_the_library_ball_grasp_holds_the_ball_through_a_lift():
-    rig = build_rig(EmulatorParams(scene="arat_ball_75mm", start_pose="neutral"), JointHold)
+def servo_hand(grasp, mode: int) -> msgs.hand_command_t:
+    """The servo's hand command for the assistance's preshape (HAND_PRESET) or the user's full
+    close (HAND_VELOCITY) at ``grasp``."""
+    target = msgs.servo_target_t()
+    target.hand_mode, target.hand_velocity, target.hand_preset = mode, 1.0, list(preset_of(grasp))
+    target.hand_finger_still = list(grasp.still_fingers)
+    motors = hand_motors(target, DESCRIPTION.hand.inner.velocity_rad_s)
+    msg = msgs.hand_command_t()
+    msg.mode, msg.value, msg.max_effort = motors.modes, motors.values, motors.efforts
+    return msg
+
+
+def lifted_with_library_grasp(object_name: str, grasp_name: str, offset_m=(0.0, 0.0, 0.0)):
+    """The object of an ARAT scene after the library's grasp, taken ``offset_m`` off its pose, closed
+    the way the servo closes the hand and lifted by LIFT_M: its height at the start, and its truth."""
+    rig = build_rig(EmulatorParams(scene=f"arat_{object_name}", start_pose="neutral"), JointHold)
     try:
         hold = rig.others[0]
         hold.target = DESCRIPTION.arm.neutral_rad
         rig.sim.run_for(0.1)
-        ball = np.array(rig.truth("ball_75mm").position)
-        grasp = next(g for g in load_object("ball_75mm").grasps if g.name == "top_0")
-        shape = grasp.preshape
-        rig.sim.publish("HAND_COMMAND", hand_command(msgs.hand_command_t.MODE_POSITION, shape.f1_rad,
-                                                     spread_rad=shape.spread_rad))
+        start = np.array(rig.truth(object_name).position)
+        at = start + offset_m
+        grasp = next(g for g in load_object(object_name).grasps if g.name == grasp_name)
+        rig.sim.publish("HAND_COMMAND", servo_hand(grasp, msgs.servo_target_t.HAND_PRESET))
         rig.sim.run_for(1.0)
-        above = grasp_ik(DESCRIPTION, grasp_at(ball + [0, 0, 0.12], grasp), DESCRIPTION.arm.neutral_rad)
-        at_ball = grasp_ik(DESCRIPTION, grasp_at(ball, grasp), above)
-        lifted = grasp_ik(DESCRIPTION, grasp_at(ball + [0, 0, LIFT_M], grasp), at_ball)
+        above = grasp_ik(DESCRIPTION, grasp_at(at + [0, 0, 0.12], grasp), DESCRIPTION.arm.neutral_rad)
+        at_grasp = grasp_ik(DESCRIPTION, grasp_at(at, grasp), above)
+        lifted = grasp_ik(DESCRIPTION, grasp_at(at + [0, 0, LIFT_M], grasp), at_grasp)
         move(rig, hold, DESCRIPTION.arm.neutral_rad, above, seconds=2.0)
-        move(rig, hold, above, at_ball, seconds=2.0)
-        rig.sim.publish("HAND_COMMAND", hand_command(msgs.hand_command_t.MODE_VELOCITY, 1.5,
-                                                     spread_rad=shape.spread_rad))
+        move(rig, hold, above, at_grasp, seconds=2.0)
+        rig.sim.publish("HAND_COMMAND", servo_hand(grasp, msgs.servo_target_t.HAND_VELOCITY))
         rig.sim.run_for(2.0)
-        hold.payload_kg = load_object("ball_75mm").mass_kg
-        move(rig, hold, at_ball, lifted, seconds=2.0)
-        held = rig.truth("ball_75mm")
-        assert held.touching_hand and not held.touching_table
-        assert held.position[2] > ball[2] + LIFT_M - 0.02
+        if grasp.pinch:
+            assert rig.last("HAND_STATE").inner[2] < 0.05, "a pinch leaves the thumb open"
+        hold.payload_kg = load_object(object_name).mass_kg
+        move(rig, hold, at_grasp, lifted, seconds=2.0)
+        return start[2], rig.truth(object_name)
     finally:
         rig.sim.close()
+
+
+def test_the_library_ball_grasp_holds_the_ball_through_a_lift():
+    start_z, held = lifted_with_library_grasp("ball_75mm", "top_0")
+    assert held.touching_hand and not held.touching_table
+    assert held.position[2] > start_z + LIFT_M - 0.02
+
+
+@pytest.mark.parametrize("offset_m", [(0.0, 0.0, 0.0), (0.01, 0.0, 0.0), (-0.01, 0.005, 0.0)])
+def test_the_library_pinch_holds_the_small_cube_through_a_lift_from_off_centre(offset_m):
+    """F1 and F2 pinch it; closed against the thumb, the cube slipped between them."""
+    start_z, held = lifted_with_library_grasp("cube_25mm", "top_0", offset_m)
+    assert held.touching_hand and not held.touching_table
+    assert held.position[2] > start_z + LIFT_M - 0.02

@@ -105,3 +105,12 @@ def test_hand_commands_for_each_mode():
     assert preset.modes == (POSITION,) * 4 and preset.values == (1.0, 1.1, 1.2, 0.5)
     squeeze = hand_motors(hand_target(Target.HAND_SQUEEZE, squeeze=0.3), 2.4)
     assert squeeze.values[:3] == (2.4,) * 3 and squeeze.efforts == (0.3, 0.3, 0.3, 1.0)
+
+
+def test_a_pinch_closes_f1_and_f2_and_leaves_the_thumb_where_it_is():
+    Target = msgs.servo_target_t
+    still = [False, False, True]
+    close = hand_motors(hand_target(Target.HAND_VELOCITY, hand_velocity=0.5, hand_finger_still=still), 2.4)
+    assert close.modes == (VELOCITY, VELOCITY, IDLE, IDLE) and close.values == (1.2, 1.2, 0.0, 0.0)
+    squeeze = hand_motors(hand_target(Target.HAND_SQUEEZE, squeeze=0.3, hand_finger_still=still), 2.4)
+    assert squeeze.modes == (VELOCITY, VELOCITY, IDLE, IDLE) and squeeze.efforts == (0.3, 0.3, 1.0, 1.0)

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, State, Task, first_state, goal_of, \
-    next_state
+    hand_aperture, next_state
+from ait.services.subject.sight import Stillness
 
 PLAN = Plan(rest_m=(0.5, 0.0, 0.4))
 CUBE_M = np.array([0.5, 0.1, 0.04])
@@ -123,3 +124,28 @@ def test_the_hand_goes_for_where_the_fingers_hold_the_object_not_its_centre():
     view = Seen(CUBE_M + [0.0, 0.0, 0.03], 0.0, {"cube": cube})
     assert goal_of(State(Phase.REACH), LIFT, view, PLAN).position_m == pytest.approx(CUBE_M + [0, 0, 0.03])
     assert after(State(Phase.REACH), LIFT, view) == Phase.GRASP, "at the aim point: close"
+
+
+def test_the_hand_looks_as_closed_as_its_two_most_closed_fingers():
+    assert hand_aperture([1.0, 1.0, 1.0], 2.0) == 0.5
+    assert hand_aperture([2.0, 1.6, 0.0], 2.0) == pytest.approx(0.9), "a pinch: F1 and F2 closed, the thumb open"
+    assert hand_aperture([0.2, 0.6, 0.4], 2.0) == pytest.approx(0.25)
+
+
+def test_a_hand_that_stays_put_near_the_object_is_as_near_as_it_gets():
+    """Held at a pinch's grasp pose 4 cm above the aim, the hand is closed once it has stayed put."""
+    hand_m = CUBE_M + [0.0, 0.0, 0.04]
+    assert after(State(Phase.REACH), LIFT, seen(hand_m)) == Phase.REACH
+    stayed = Seen(hand_m, 0.0, {"cube": SeenObject(CUBE_M, False)}, still_s=PLAN.stayed_s)
+    assert after(State(Phase.REACH), LIFT, stayed) == Phase.GRASP
+    far = Seen(CUBE_M + [0.0, 0.0, 0.07], 0.0, {"cube": SeenObject(CUBE_M, False)}, still_s=5.0)
+    assert after(State(Phase.REACH), LIFT, far) == Phase.REACH, "stopped farther than off_object_m: not there"
+
+
+def test_stillness_counts_from_where_the_hand_came_to_rest():
+    still = Stillness(radius_m=0.01)
+    assert still.update(np.zeros(3), 1.0) == 0.0
+    assert still.update(np.array([0.008, 0.0, 0.0]), 1.5) == 0.5
+    assert still.update(np.array([-0.009, 0.0, 0.0]), 2.0) == 1.0, "within the radius of the rest point"
+    assert still.update(np.array([0.0, 0.02, 0.0]), 2.5) == 0.0, "moved on: a new rest point"
+    assert still.update(np.array([0.0, 0.025, 0.0]), 3.0) == 0.5

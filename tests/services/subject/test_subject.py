@@ -147,7 +147,8 @@ def test_the_bin_rate_is_the_profiles():
     assert SubjectParams(profile="subject_2").bin_rate_hz == 50.0
 
 
-def test_the_subject_aims_at_the_library_grasp_from_above():
-    assert aim_height_m("cube_50mm") == pytest.approx(0.03) and aim_height_m("cube_25mm") == pytest.approx(0.015)
+def test_the_subject_aims_at_the_library_grasp_from_above_that_closes_the_whole_hand():
+    assert aim_height_m("cube_50mm") == pytest.approx(0.03)
+    assert aim_height_m("cube_25mm") == pytest.approx(0.0125), "only pinched from above: its top"
     assert aim_height_m("ball_75mm") == pytest.approx(0.01), "held just above its centre"
     assert aim_height_m("release_platform") == 0.0 and aim_height_m("no_such_type") == 0.0
