@@ -18,3 +18,13 @@ def fingers_gripping(hand: msgs.hand_state_t, before: msgs.hand_state_t | None, 
     closing = [(now - then) / dt > stall_rad_s for now, then in zip(hand.inner, before.inner)] if dt > 0.0 \
         else [False] * 3
     return sum(force >= contact_n and not moving for force, moving in zip(hand.pad_force[1:], closing))
+
+
+def holds(hand: msgs.hand_state_t, before: msgs.hand_state_t | None, held: bool, contact_n: float,
+          stall_rad_s: float, grip_fingers: int) -> bool:
+    """Whether the hand holds an object, ``held``: it did at ``before``. A grip begins once
+    ``grip_fingers`` pressing fingers have stopped closing, and lasts while they press: a held object
+    slipping in the fingers lets them close a little further, and is still held."""
+    if held:
+        return fingers_touching(hand, contact_n) >= grip_fingers
+    return fingers_gripping(hand, before, contact_n, stall_rad_s) >= grip_fingers

@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.robot import grasp_pose, load_description
-from ait.robot.grip import fingers_gripping, fingers_touching
+from ait.robot.grip import holds
 from ait.runtime import Input, ParamError, Service, param
 from ait.services.assist.arbitration import BreakAwayParams
 from ait.services.assist.autonomy import Autonomy, AutonomyParams, Decision, SeenObject
@@ -128,14 +128,10 @@ class Assist(Service):
         return self.objects
 
     def _holding(self) -> bool:
-        """A grip begins once the pressing fingers stop closing, and lasts while they press: a held
-        object slipping in the fingers lets them close a little, and is still held."""
         hand, p = self.hand_state, self.params
-        if hand is None:
-            return False
-        if self.autonomy.hand.state == msgs.assist_status_t.HAND_SQUEEZE:
-            return fingers_touching(hand, p.contact_n) >= p.grip_fingers
-        return fingers_gripping(hand, self.hand_at_command, p.contact_n, p.stall_rad_s) >= p.grip_fingers
+        squeezing = self.autonomy.hand.state == msgs.assist_status_t.HAND_SQUEEZE
+        return hand is not None and holds(hand, self.hand_at_command, squeezing, p.contact_n, p.stall_rad_s,
+                                          p.grip_fingers)
 
     def _hand_open(self) -> bool:
         hand = self.hand_state
