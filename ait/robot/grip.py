@@ -15,9 +15,8 @@ def fingers_gripping(hand: msgs.hand_state_t, before: msgs.hand_state_t | None, 
     than ``stall_rad_s`` since ``before``, an earlier reading): a pinch's fingertips sweep along the
     table under a small object, pressing their pads on it, and that is no grip yet."""
     dt = 0.0 if before is None else (hand.utime - before.utime) / 1e6
-    closing = [(now - then) / dt > stall_rad_s for now, then in zip(hand.inner, before.inner)] if dt > 0.0 \
-        else [False] * 3
-    return sum(force >= contact_n and not moving for force, moving in zip(hand.pad_force[1:], closing))
+    rates = [(now - then) / dt for now, then in zip(hand.inner, before.inner)] if dt > 0.0 else [0.0] * 3
+    return sum(force >= contact_n and rate <= stall_rad_s for force, rate in zip(hand.pad_force[1:], rates))
 
 
 def holds(hand: msgs.hand_state_t, before: msgs.hand_state_t | None, held: bool, contact_n: float,
