@@ -36,8 +36,10 @@ class ServoParams:
     acceleration_limits_rad_s2: Joints = param((2.0, 2.0, 4.0, 4.0, 8.0, 8.0, 8.0), "joint acceleration limits")
     # joint control
     velocity_gains_n_m_s: Joints = param(
-        (25.0, 40.0, 10.0, 12.0, 0.1, 0.5, 0.05),
-        "P of the joint-velocity loop; J5 and J7 stay below inertia / period of their light mode at J6 = 0")
+        (25.0, 40.0, 10.0, 12.0, 0.25, 0.5, 0.15),
+        "P of the joint-velocity loop; J5 + J7 stay below inertia / period of their light mode at J6 = 0 "
+        "(1.4e-3 kg m^2 with the drives' inertia, so 0.69): a finger meeting a 10 cm cube off centre "
+        "spun J7 past its speed limit against the 0.05 set before the drives were modelled")
     integral_gains_n_m: Joints = param((150.0, 300.0, 60.0, 100.0, 3.0, 10.0, 1.0),
                                        "I of the joint-velocity loop (N m per rad of reference lead)")
     # compliance and stall
