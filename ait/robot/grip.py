@@ -21,7 +21,7 @@ def fingers_gripping(hand: msgs.hand_state_t, before: msgs.hand_state_t | None, 
 
 def holds(hand: msgs.hand_state_t, before: msgs.hand_state_t | None, held: bool, contact_n: float,
           stall_rad_s: float, grip_fingers: int) -> bool:
-    """Whether the hand holds an object, ``held``: it did at ``before``. A grip begins once
+    """Whether the hand holds an object, ``held``: it held one until now. A grip begins once
     ``grip_fingers`` pressing fingers have stopped closing, and lasts while they press: a held object
     slipping in the fingers lets them close a little further, and is still held."""
     if held:

@@ -47,9 +47,9 @@ def aim_height_m(type_name: str) -> float:
         return 0.0
     from_above = [g for g in model.grasps if g.approach[2] < -0.9]
     whole_hand = [g.position_m[2] for g in from_above if not g.pinch]
-    if whole_hand or not from_above:
-        return max(whole_hand, default=0.0)
-    return float(bounding_box(model)[1][2])
+    if whole_hand:
+        return max(whole_hand)
+    return float(bounding_box(model)[1][2]) if from_above else 0.0
 
 
 @dataclass(frozen=True)
