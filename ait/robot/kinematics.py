@@ -20,7 +20,7 @@ import numpy as np
 from ait.compiled import F, M, T3, T4, V, compiled
 from ait.robot.description import N_ARM_JOINTS, RobotDescription
 from ait.robot.inertia import combined, shapes_inertial
-from ait.robot.links import FLANGE_LINK, GRASP_LINK, carried_inertial, rest_transforms, robot_links
+from ait.robot.links import FLANGE_LINK, GRASP_LINK, carried_inertial, link_transforms, robot_links
 from ait.robot.transforms import translation
 
 STANDARD_GRAVITY_M_S2 = 9.81
@@ -144,7 +144,7 @@ def _model(desc: RobotDescription) -> _Model:
     dh_cos[:, 0, 3], dh_sin[:, 1, 3] = a_m, a_m
     dh_fixed[:, 2, 1], dh_fixed[:, 2, 2], dh_fixed[:, 2, 3], dh_fixed[:, 3, 3] = (
         np.sin(alpha_rad), np.cos(alpha_rad), d_m, 1.0)
-    grasp2flange = rest_transforms(links, FLANGE_LINK)[GRASP_LINK]
+    grasp2flange = link_transforms(links, FLANGE_LINK)[GRASP_LINK]
     payload_moment = np.zeros((N_ARM_JOINTS, 4))
     payload_moment[-1] = grasp2flange[:, 3]
     return _Model(

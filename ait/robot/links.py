@@ -21,14 +21,14 @@ Barrett's kinematics has them (the 0..140 deg range then ends with the fingers o
 pre-bend is in its joint origin, so its angle counts from the pre-bent pose.
 """
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ait.robot.description import Box, Cylinder, FingerGeometry, JointLimits, RobotDescription, Shape
 from ait.robot.inertia import Inertial, combined, shapes_inertial, transformed
-from ait.robot.transforms import rotation_x, rotation_y, rotation_z, translation
+from ait.robot.transforms import rotation_about, rotation_x, rotation_y, rotation_z, translation
 
 BASE_LINK = "wam_base"
 ARM_LINKS = tuple(f"wam_link{i}" for i in range(1, 8))
@@ -77,18 +77,23 @@ def robot_links(desc: RobotDescription) -> tuple[Link, ...]:
     return (base, *_arm_links(desc), *_tool_links(desc))
 
 
-def rest_transforms(links: Sequence[Link], root: str) -> dict[str, np.ndarray]:
-    """``link2root`` (4, 4) at zero joint angles for ``root`` and every link it carries."""
+def link_transforms(links: Sequence[Link], root: str, angles: Mapping[str, float] = {}) -> dict[str, np.ndarray]:
+    """``link2root`` (4, 4) for ``root`` and every link it carries, the joints named in ``angles``
+    at those angles (rad) and every other joint at zero."""
     poses = {root: np.eye(4)}
     for link in links:
-        if link.joint is not None and link.joint.parent in poses:
-            poses[link.name] = poses[link.joint.parent] @ link.joint.origin
+        joint = link.joint
+        if joint is not None and joint.parent in poses:
+            pose = poses[joint.parent] @ joint.origin
+            if joint.name in angles:
+                pose = pose @ rotation_about(joint.axis, angles[joint.name])
+            poses[link.name] = pose
     return poses
 
 
 def carried_inertial(links: Sequence[Link], root: str) -> Inertial:
     """Mass properties of everything ``root`` carries (root itself excluded), joints at zero, in root's frame."""
-    poses = rest_transforms(links, root)
+    poses = link_transforms(links, root)
     return combined(transformed(link.inertial, poses[link.name]) for link in links
                     if link.name in poses and link.name != root)
 

@@ -26,3 +26,12 @@ def rotation_y(angle_rad: float) -> np.ndarray:
 def rotation_z(angle_rad: float) -> np.ndarray:
     c, s = np.cos(angle_rad), np.sin(angle_rad)
     return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+def rotation_about(axis, angle_rad: float) -> np.ndarray:
+    """About a unit axis (Rodrigues' formula)."""
+    x, y, z = axis
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    transform = np.eye(4)
+    transform[:3, :3] = np.eye(3) + np.sin(angle_rad) * k + (1.0 - np.cos(angle_rad)) * k @ k
+    return transform

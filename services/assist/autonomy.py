@@ -2,7 +2,8 @@
 command, the objects perception sees and what the hand feels.
 
 Each cycle: the posterior over the objects (``intent``) picks G*; the capture envelopes of G*'s
-grasps that the arm can reach (``envelopes``, c_kin from the batched IK) give the automated pose A
+grasps that the arm can reach with the preshaped fingers clear of the fixtures (``envelopes``; c_kin
+from the batched IK and ``clearance``) give the automated pose A
 (of the cheapest grasp, or of the one the hand is headed for while it stays on offer) and the
 progress t; alpha follows from I = 1 - t (``arbitration``), unless the user has broken
 away; D = (1 - alpha) A + alpha U, with U the pose the user's velocity leads to. The servo's pose
@@ -20,10 +21,12 @@ from ait import quaternions
 from ait.model_library.fields import ModelLibraryError
 from ait.model_library.objects import Grasp, load_object
 from ait.robot.description import RobotDescription
+from ait.robot.fingers import preshape_points
 from ait.robot.ik import IkParams, solve_grasp_poses
 from ait.services.assist.arbitration import BreakAway, BreakAwayParams, arbitration_alpha, blend
+from ait.services.assist.clearance import fingers_clear, fixtures_below
 from ait.services.assist.envelopes import CostGains, Envelope, in_envelope, progress, ranked, world_envelopes
-from ait.services.assist.hand_assist import HandAction, HandAssist, HandAssistParams
+from ait.services.assist.hand_assist import HandAction, HandAssist, HandAssistParams, preset_of
 from ait.services.assist.intent import goal_posterior
 
 
@@ -53,8 +56,11 @@ class AutonomyParams:
     breakaway: BreakAwayParams = BreakAwayParams()
     hand: HandAssistParams = HandAssistParams()
     # (lower, upper) corners of the world box above a release area: there a plain open signal
-    # holds the hand still and lets the held object go; None: no release area
+    # holds the hand still and lets the held object go; None: no release area. Its floor is the top
+    # of a fixture (the platform) that a grasp's preshaped fingers must clear.
     release_area_m: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
+    # from a preshaped finger's centre line to a fixture, at least: half a finger's width and 1 cm
+    finger_clearance_m: float = 0.02
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,6 +93,8 @@ class Autonomy:
         self.start_m: np.ndarray | None = None  # S of the trajectory the posterior scores
         self.headed_for: tuple[int, str] | None = None  # (track, grasp) of the last cycle's offer taken
         self._reach: dict[tuple[int, str], tuple[np.ndarray, bool]] = {}  # (track, grasp) -> (object position, c_kin = 0)
+        self.fixtures = fixtures_below(params.release_area_m)
+        self._finger_points: dict[tuple[float, ...], np.ndarray] = {}  # by preshape, grasp frame
 
     def decide(self, hand2world: np.ndarray, q: np.ndarray, velocity_m_s: np.ndarray, grasp_velocity: float,
                objects: list[SeenObject] | None, holding: bool, hand_open: bool, dt: float) -> Decision:
@@ -150,23 +158,30 @@ class Autonomy:
         """The grasps of G* within the cost threshold, in reach, cheapest first."""
         grasps = _grasps(chosen.type)
         envelopes = world_envelopes(grasps, chosen.position_m, chosen.orientation_xyzw)
-        feasible = self._in_reach(chosen, grasps, envelopes, q)
+        feasible = self._feasible(chosen, grasps, envelopes, q)
         by_name = dict(zip((g.name for g in grasps), grasps))
         return [(e, by_name[e.name]) for _, e in ranked(envelopes, hand_m, hand_xyzw, feasible,
                                                         self.params.cost_threshold, self.params.gains)]
 
-    def _in_reach(self, chosen: SeenObject, grasps: tuple[Grasp, ...], envelopes: list[Envelope],
+    def _feasible(self, chosen: SeenObject, grasps: tuple[Grasp, ...], envelopes: list[Envelope],
                   q: np.ndarray) -> list[bool]:
-        """c_kin of each grasp, solved once per object pose (all of an object's grasps in one batch)."""
+        """c_kin = 0 of each grasp: a pose the arm reaches (all of an object's grasps in one IK batch)
+        with the preshaped fingers clear of the fixtures; worked out once per object pose."""
         keys = [(chosen.track_id, g.name) for g in grasps]
         stale = [k for k in keys if k not in self._reach
                  or np.linalg.norm(self._reach[k][0] - chosen.position_m) > self.params.replan_m]
         if stale:
             goals = np.array([_pose(e) for e in envelopes])
             reached, _ = solve_grasp_poses(self.description, goals, q, *self.joint_range, self.params.ik)
-            for key, ok in zip(keys, reached):
-                self._reach[key] = (np.array(chosen.position_m, dtype=float), bool(ok))
+            for key, ok, goal, grasp in zip(keys, reached, goals, grasps):
+                self._reach[key] = (np.array(chosen.position_m, dtype=float), bool(ok) and self._clear(grasp, goal))
         return [self._reach[k][1] for k in keys]
+
+    def _clear(self, grasp: Grasp, grasp2world: np.ndarray) -> bool:
+        preset = preset_of(grasp)
+        if preset not in self._finger_points:
+            self._finger_points[preset] = preshape_points(self.description, preset[:3], preset[3])
+        return fingers_clear(self._finger_points[preset], grasp2world, self.fixtures, self.params.finger_clearance_m)
 
     def _broken_away(self, velocity_m_s: np.ndarray, to_grasp_m: np.ndarray, hand_m: np.ndarray, dt: float) -> bool:
         was = self.breakaway.broken

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from ait import msgs
+from ait import msgs, quaternions
+from ait.model_library import load_object
 from ait.robot import grasp_pose, load_description
 from ait.services.assist.autonomy import Autonomy, AutonomyParams, SeenObject
 
@@ -136,3 +137,19 @@ def test_the_grasp_headed_for_is_kept_while_on_offer_though_the_wrist_turns_towa
     assert chosen(np.pi / 2, autonomy()) != first, "afresh, the turned wrist takes another"
     decide(assist, (0.6, 0.5, 0.3), objects=objects)  # out of every envelope: the choice is let go
     assert chosen(np.pi / 2) != first
+
+
+def test_a_grasp_whose_preshaped_fingers_would_meet_the_platform_is_not_offered():
+    """The 2.5 cm cube's pinch spans 27 cm between F1's and F2's tips. Beside the platform, the
+    quarter turns with the fingers toward it are left out, though the wrist is turned for one."""
+    area = ((0.375, -0.625, 0.1), (0.625, -0.375, 0.4))  # above a 10 cm platform on a table at z 0
+    small = SeenObject(3, "cube_25mm", np.array([0.5, -0.375 + 0.08, 0.0125]), UPRIGHT)
+    toward_platform = next(g for g in load_object("cube_25mm").grasps if g.name == "top_90")
+    pose = hand_at((0.5, small.position_m[1], 0.15))  # in the envelopes, 10 cm above the grasp pose
+    pose[:3, :3] = quaternions.to_matrix(toward_platform.orientation)
+
+    def chosen(**params) -> str:
+        return autonomy(**params).decide(pose, NEUTRAL, np.zeros(3), 0.0, [small], False, True, DT).chosen_grasp
+
+    assert chosen() == "top_90", "with nothing to clear, the grasp the wrist is turned for"
+    assert chosen(release_area_m=area) in ("top_0", "top_180")
