@@ -104,6 +104,7 @@ class Grasp:
     # F1 and F2 close on each other and the thumb stays at its preshape: an object smaller than the
     # gap between F1 and F2 side by side slips between them when they close against the thumb
     pinch: bool
+    tolerance_m: float = math.inf  # the hand closed this far off the grasp pose still holds the object
 
     @property
     def still_fingers(self) -> tuple[bool, bool, bool]:
@@ -302,6 +303,7 @@ def _grasp(grasp: Fields, links: list[str]) -> Grasp:
         preshape=_preshape(grasp.mapping("preshape")),
         squeeze=grasp.number("squeeze", FRACTION),
         pinch=grasp.flag("pinch", default=False),
+        tolerance_m=grasp.number("tolerance_m", POSITIVE) if "tolerance_m" in grasp else math.inf,
     )
 
 

@@ -10,5 +10,7 @@ grasps:
   # edges as they close and lift it a little. With the grasp frame 3-4 cm above the centre and the
   # preshape 0.6-0.7 rad, the emulated hand held it through a lift from 1 cm off centre either way
   # (tests/services/emulator/test_grasp.py); the preshape leaves the fingertips clear of the table.
-  - {name: top, position_m: [0.0, 0.0, 0.035], pinch: true,
+  # From 1.5 to 2 cm off along the fingers, or across them, the cube squirted out when carried
+  # (scripted in the emulator): the close waits until the hand is within 1 cm.
+  - {name: top, position_m: [0.0, 0.0, 0.035], pinch: true, tolerance_m: 0.01,
      preshape: {f1_rad: 0.6, f2_rad: 0.6, f3_rad: 0.0, spread_rad: 1.5707963}, squeeze: 0.3}

@@ -52,6 +52,9 @@ class AutonomyParams:
     # position (a 5 mm noise per axis puts two reports of a still object 1.2 cm apart), so the batched
     # IK runs when the object moves, not at every report
     replan_m: float = 0.03
+    # or turned this far (rad): a tumbling cube's reported yaw can end a quarter turn away, and with
+    # it the grasps' names and the side each one's fingers reach to (std of the reported yaw: 0.05)
+    replan_rad: float = 0.2
     ik: IkParams = IkParams()
     breakaway: BreakAwayParams = BreakAwayParams()
     hand: HandAssistParams = HandAssistParams()
@@ -92,12 +95,13 @@ class Autonomy:
         self.breakaway = BreakAway(params.breakaway)
         self.start_m: np.ndarray | None = None  # S of the trajectory the posterior scores
         self.headed_for: tuple[int, str] | None = None  # (track, grasp) of the last cycle's offer taken
-        self._reach: dict[tuple[int, str], tuple[np.ndarray, bool]] = {}  # (track, grasp) -> (object position, c_kin = 0)
+        self._reach: dict[tuple[int, str], tuple[SeenObject, bool]] = {}  # (track, grasp) -> (object as checked, c_kin = 0)
         self.fixtures = fixtures_below(params.release_area_m)
         self._finger_points: dict[tuple[float, ...], np.ndarray] = {}  # by preshape, grasp frame
 
     def decide(self, hand2world: np.ndarray, q: np.ndarray, velocity_m_s: np.ndarray, grasp_velocity: float,
-               objects: list[SeenObject] | None, holding: bool, hand_open: bool, dt: float) -> Decision:
+               objects: list[SeenObject] | None, holding: bool, hand_open: bool, dt: float,
+               inner_rad: tuple[float, float, float] | None = None) -> Decision:
         hand_m = hand2world[:3, 3]
         hand_xyzw = quaternions.from_matrix(hand2world[:3, :3])
         if self.start_m is None or self.hand.just_released:
@@ -107,14 +111,15 @@ class Autonomy:
         goals = [] if holding or not objects else [o for o in objects if _grasps(o.type)]
         if not goals:
             self.headed_for = None
-            return self._unassisted(grasp_velocity, holding, hand_open, dt)
+            return self._unassisted(grasp_velocity, holding, hand_open, dt, inner_rad)
         posterior = goal_posterior(self.start_m, hand_m, np.array([g.position_m for g in goals]), self.params.cost_per_m)
         chosen = goals[int(np.argmax(posterior))]
         ids, probabilities = [g.track_id for g in goals], posterior.tolist()
         offers = self._offers(chosen, hand_m, hand_xyzw, q)
         if not offers:
             self.headed_for = None
-            return self._unassisted(grasp_velocity, holding, hand_open, dt, ids, probabilities, chosen.track_id)
+            return self._unassisted(grasp_velocity, holding, hand_open, dt, inner_rad, ids, probabilities,
+                                    chosen.track_id)
         envelope, grasp = self._kept(chosen.track_id, offers)
         t = min(max(progress(envelope, hand_m), 0.0), 1.0)
         broken = self._broken_away(velocity_m_s, envelope.grasp_m - hand_m, hand_m, dt)
@@ -124,7 +129,7 @@ class Autonomy:
         inside = in_envelope(envelope, hand_m)
         distance = float(np.linalg.norm(envelope.grasp_m - hand_m))
         hand = self.hand.update(grasp_velocity, grasp if inside and not broken else None, distance, holding, hand_open,
-                                dt)
+                                dt, inner_rad=inner_rad)
         return Decision(position, orientation, hand, ids, probabilities, chosen.track_id, envelope.name, inside, t,
                         alpha, broken)
 
@@ -147,9 +152,9 @@ class Autonomy:
         hand = self.hand.update(grasp_velocity, None, np.inf, True, hand_open, dt, quick_release=True)
         return Decision(hand_m.copy(), self.wrist_xyzw, hand, alpha=0.0)
 
-    def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float,
+    def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float, inner_rad,
                     ids=(), probabilities=(), chosen: int = -1) -> Decision:
-        hand = self.hand.update(grasp_velocity, None, np.inf, holding, hand_open, dt)
+        hand = self.hand.update(grasp_velocity, None, np.inf, holding, hand_open, dt, inner_rad=inner_rad)
         return Decision(None, self.wrist_xyzw, hand, list(ids), list(probabilities), chosen,
                         breakaway=self.breakaway.broken)
 
@@ -168,14 +173,18 @@ class Autonomy:
         """c_kin = 0 of each grasp: a pose the arm reaches (all of an object's grasps in one IK batch)
         with the preshaped fingers clear of the fixtures; worked out once per object pose."""
         keys = [(chosen.track_id, g.name) for g in grasps]
-        stale = [k for k in keys if k not in self._reach
-                 or np.linalg.norm(self._reach[k][0] - chosen.position_m) > self.params.replan_m]
+        stale = [k for k in keys if k not in self._reach or self._moved(self._reach[k][0], chosen)]
         if stale:
             goals = np.array([_pose(e) for e in envelopes])
             reached, _ = solve_grasp_poses(self.description, goals, q, *self.joint_range, self.params.ik)
             for key, ok, goal, grasp in zip(keys, reached, goals, grasps):
-                self._reach[key] = (np.array(chosen.position_m, dtype=float), bool(ok) and self._clear(grasp, goal))
+                self._reach[key] = (chosen, bool(ok) and self._clear(grasp, goal))
         return [self._reach[k][1] for k in keys]
+
+    def _moved(self, checked: SeenObject, now: SeenObject) -> bool:
+        turned = 2.0 * np.arccos(min(abs(float(np.dot(checked.orientation_xyzw, now.orientation_xyzw))), 1.0))
+        return (np.linalg.norm(checked.position_m - now.position_m) > self.params.replan_m
+                or turned > self.params.replan_rad)
 
     def _clear(self, grasp: Grasp, grasp2world: np.ndarray) -> bool:
         preset = preset_of(grasp)

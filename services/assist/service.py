@@ -21,6 +21,7 @@ from ait.services.assist.arbitration import BreakAwayParams
 from ait.services.assist.autonomy import Autonomy, AutonomyParams, Decision, SeenObject
 from ait.services.assist.direct import Wrist, direct_status, direct_target
 from ait.services.assist.hand_assist import HandAssistParams
+from ait.services.assist.steady import SteadyObjects
 
 MODES = ("dc", "ait")
 Target = msgs.servo_target_t
@@ -41,6 +42,8 @@ class AssistParams:
     assist_speed: float = param(0.15, "m/s, speed cap of the blended motion toward D")
     user_lookahead_s: float = param(0.25, "U = E + v_u x this; the inverse of the servo's pose gain")
     objects_timeout_s: float = param(1.0, "OBJECTS older than this count as none")
+    steady_reports: int = param(10, "a still object's last reports averaged for its grasp poses (1: none)")
+    moved_m: float = param(0.03, "a report this far from an object's average starts the average again")
     contact_n: float = param(1.0, "a finger touches the object when its pad presses this hard")
     grip_fingers: int = param(2, "the hand holds an object when this many fingers touch it")
     stall_rad_s: float = param(0.3, "rad/s, a touching finger grips once its inner link closes slower than this")
@@ -72,11 +75,13 @@ class Assist(Service):
         p = self.params
         if p.mode not in MODES:
             raise ParamError(f"assist: mode {p.mode!r} is not one of {', '.join(MODES)}")
-        for name in ("max_angular_speed", "assist_speed", "user_lookahead_s", "cost_per_m"):
+        for name in ("max_angular_speed", "assist_speed", "user_lookahead_s", "cost_per_m", "moved_m"):
             if getattr(p, name) <= 0:
                 raise ParamError(f"assist: {name} must be positive, not {getattr(p, name)}")
         if any(low > high for low, high in zip(p.release_area_lower_m, p.release_area_upper_m)):
             raise ParamError(f"assist: release_area_lower_m {p.release_area_lower_m} is above its upper corner")
+        if p.steady_reports < 1:
+            raise ParamError(f"assist: steady_reports must be at least 1, not {p.steady_reports}")
         if not 0.0 < p.alpha_min < 1.0:
             raise ParamError(f"assist: alpha_min must be in (0, 1), not {p.alpha_min}")
         self.description = load_description()
@@ -91,6 +96,7 @@ class Assist(Service):
         self.hand_state: msgs.hand_state_t | None = None
         self.hand_at_command: msgs.hand_state_t | None = None  # at the last command: is the hand still closing?
         self.objects: list[SeenObject] | None = None
+        self.steady = SteadyObjects(p.steady_reports, p.moved_m)
         self.objects_us = 0
         self.last_command_us: int | None = None
         self.ctx.metrics.update(commands=0, assisted=0)
@@ -103,8 +109,8 @@ class Assist(Service):
 
     def on_objects(self, msg: msgs.objects_t, now: int) -> None:
         self.objects_us = now
-        self.objects = None if msg.stale else [
-            SeenObject(o.track_id, o.type, np.array(o.position), np.array(o.orientation)) for o in msg.objects]
+        self.objects = None if msg.stale else self.steady.update([
+            SeenObject(o.track_id, o.type, np.array(o.position), np.array(o.orientation)) for o in msg.objects])
 
     def on_command(self, msg: msgs.user_command_t, now: int) -> None:
         self.ctx.metrics["commands"] += 1
@@ -115,9 +121,10 @@ class Assist(Service):
             self.ctx.publish("ASSIST_STATUS", direct_status(msg, now))
             return
         holding, self.hand_at_command = self._holding(), self.hand_state
+        inner = None if self.hand_state is None else tuple(self.hand_state.inner)
         decision = self.autonomy.decide(grasp_pose(self.description, self.q), self.q, np.array(msg.velocity),
                                         msg.grasp_velocity, self._fresh_objects(now), holding,
-                                        self._hand_open(), dt)
+                                        self._hand_open(), dt, inner)
         self.ctx.metrics["assisted"] += decision.position_m is not None
         self.ctx.publish("SERVO_TARGET", self._target(msg, decision, now))
         self.ctx.publish("ASSIST_STATUS", _status(msg, decision, now))
@@ -139,7 +146,7 @@ class Assist(Service):
 
     def _target(self, command: msgs.user_command_t, decision: Decision, now: int) -> Target:
         p = self.params
-        gripping = decision.in_envelope or decision.hand.mode == Target.HAND_SQUEEZE
+        gripping = decision.in_envelope or decision.hand.state == msgs.assist_status_t.HAND_SQUEEZE
         target = direct_target(command, self.wrist, p.grasp_profile if gripping else p.compliance_profile, now)
         if decision.position_m is not None:
             target.translation_mode = Target.TARGET_POSE

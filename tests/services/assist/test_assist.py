@@ -58,6 +58,8 @@ def test_a_refused_command_sends_no_target_and_silence_lets_the_deadman_stop_the
     (AssistParams(mode="shared"), "mode 'shared' is not one of dc, ait"),
     (AssistParams(wrist_pose="upside_down"), "wrist_pose 'upside_down' is not one of home, neutral"),
     (AssistParams(max_angular_speed=0.0), "max_angular_speed must be positive"),
+    (AssistParams(steady_reports=0), "steady_reports must be at least 1"),
+    (AssistParams(moved_m=-0.01), "moved_m must be positive"),
     (AssistParams(release_area_lower_m=(0.5, 0.0, 0.0), release_area_upper_m=(0.4, 0.1, 0.1)),
      "release_area_lower_m .* is above its upper corner"),
 ])

@@ -1,5 +1,7 @@
 """The assistance's decisions without a bus: goals, grasps, arbitration and the hand, cycle by cycle."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -153,3 +155,25 @@ def test_a_grasp_whose_preshaped_fingers_would_meet_the_platform_is_not_offered(
 
     assert chosen() == "top_90", "with nothing to clear, the grasp the wrist is turned for"
     assert chosen(release_area_m=area) in ("top_0", "top_180")
+
+
+def test_an_object_reported_turned_has_its_grasps_checked_again():
+    """A tumbling cube can come to rest a quarter turn from the yaw its grasps were last checked at:
+    each grasp's fingers then reach to another side, here the platform's."""
+    area = ((0.375, -0.625, 0.1), (0.625, -0.375, 0.4))
+    small = SeenObject(3, "cube_25mm", np.array([0.5, -0.375 + 0.08, 0.0125]), UPRIGHT)
+    quarter_turn = np.array([0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)])
+    pose = hand_at((0.5, small.position_m[1], 0.15))
+    # top_180 of an upright cube: fingers along x, the thumb away from the platform
+    pose[:3, :3] = quaternions.to_matrix([0.0, 1.0, 0.0, 0.0])
+
+    def chosen(assist: Autonomy, obj: SeenObject) -> str:
+        return assist.decide(pose, NEUTRAL, np.zeros(3), 0.0, [obj], False, True, DT).chosen_grasp
+
+    assist = autonomy(release_area_m=area)
+    assert chosen(assist, small) == "top_180"
+    # turned, its top_180 reaches toward the platform, and its top_90 is the one that top_180 was
+    assert chosen(assist, replace(small, orientation_xyzw=quarter_turn)) == "top_90"
+    stale = autonomy(release_area_m=area, replan_rad=10.0)
+    chosen(stale, small)
+    assert chosen(stale, replace(small, orientation_xyzw=quarter_turn)) == "top_180", "the check this test is for"

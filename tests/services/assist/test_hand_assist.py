@@ -31,6 +31,16 @@ def test_entering_the_envelope_preshapes_and_an_early_close_is_suppressed():
         "near the grasp pose the close goes through"
 
 
+def test_a_grasp_with_a_tolerance_tighter_than_the_close_distance_waits_until_within_it():
+    """The small cube's pinch holds from about 1 cm off its pose: the close waits for 1 cm, not 2."""
+    pinch = load_object("cube_25mm").grasps[0]
+    assert pinch.tolerance_m == 0.01 and math.isinf(GRASP.tolerance_m)
+    hand = HandAssist(HandAssistParams(close_distance_m=0.02))
+    hand.update(0.0, pinch, 0.1, holding=False, hand_open=True, dt=DT)
+    assert hand.update(0.8, pinch, 0.015, holding=False, hand_open=True, dt=DT).state == Status.HAND_CLOSE_SUPPRESSED
+    assert hand.update(0.8, pinch, 0.009, holding=False, hand_open=True, dt=DT).state == Status.HAND_USER
+
+
 def test_holding_squeezes_through_brief_open_swings_and_releases_on_a_held_open():
     params = HandAssistParams(release_threshold=0.4, release_time_constant_s=0.3)
     hand = HandAssist(params)
@@ -94,3 +104,25 @@ def test_a_pinch_closes_and_squeezes_with_the_thumb_left_at_its_preshape():
     hand.update(0.8, GRASP, 0.01, holding=False, hand_open=True, dt=DT)
     assert hand.update(0.8, GRASP, 0.01, holding=False, hand_open=True, dt=DT).still == (False, False, False), \
         "the next preshape brings the thumb back"
+
+
+def test_a_pinch_is_held_by_position_a_little_past_its_fingers_mean_angle_at_the_grip():
+    """Pressed with equal torques, the pinched cube drifts along the pinch until it squirts out; held
+    to one angle, the finger pushed back past it pushes the cube back."""
+    pinch = load_object("cube_25mm").grasps[0]
+    spread = pinch.preshape.spread_rad
+    hand = HandAssist(HandAssistParams(close_distance_m=0.02, pinch_hold_rad=0.05))
+    hand.update(0.0, pinch, 0.1, holding=False, hand_open=True, dt=DT)  # preshape
+    hand.update(0.8, pinch, 0.01, holding=False, hand_open=True, dt=DT)  # the close goes through
+    action = hand.update(0.8, pinch, 0.01, holding=True, hand_open=False, dt=DT, inner_rad=(1.7, 1.8, 0.0))
+    assert (action.state, action.mode) == (Status.HAND_SQUEEZE, Target.HAND_PRESET)
+    assert action.preset == pytest.approx((1.8, 1.8, 0.0, spread))
+    action = hand.update(0.0, None, np.inf, holding=True, hand_open=False, dt=DT, inner_rad=(1.6, 1.9, 0.0))
+    assert action.preset == pytest.approx((1.8, 1.8, 0.0, spread)), "the hold is the grip's, not the drift's"
+    for _ in range(30):  # a deliberate open releases it as any grasp
+        action = hand.update(-1.0, None, np.inf, holding=True, hand_open=False, dt=DT, inner_rad=(1.6, 1.9, 0.0))
+    assert (action.state, action.mode) == (Status.HAND_RELEASE, Target.HAND_VELOCITY)
+    other = HandAssist()
+    other.update(0.0, GRASP, 0.1, holding=False, hand_open=True, dt=DT)
+    action = other.update(0.8, GRASP, 0.01, holding=True, hand_open=False, dt=DT, inner_rad=(1.0, 1.0, 1.0))
+    assert (action.mode, action.squeeze) == (Target.HAND_SQUEEZE, GRASP.squeeze), "any other grasp: by effort"

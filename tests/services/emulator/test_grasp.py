@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 from ait import msgs
 from ait.model_library import load_object
 from ait.robot import grasp_pose, load_description
-from ait.services.assist.hand_assist import preset_of
+from ait.services.assist.hand_assist import HandAssist, preset_of
 from ait.services.emulator.service import EmulatorParams
 from ait.services.servo.hand import hand_motors
 from tests.fixtures.ik import grasp_ik
@@ -160,3 +160,51 @@ def test_the_library_pinch_holds_the_small_cube_through_a_lift_from_off_centre(o
     start_z, held = lifted_with_library_grasp("cube_25mm", "top_0", offset_m)
     assert held.touching_hand and not held.touching_table
     assert held.position[2] > start_z + LIFT_M - 0.02
+
+
+def assist_hand(action) -> msgs.hand_command_t:
+    """The servo's hand command for a hand assistance action."""
+    target = msgs.servo_target_t()
+    target.hand_mode, target.hand_velocity, target.squeeze = action.mode, action.velocity, action.squeeze
+    target.hand_preset, target.hand_finger_still = list(action.preset), list(action.still)
+    motors = hand_motors(target, DESCRIPTION.hand.inner.velocity_rad_s)
+    msg = msgs.hand_command_t()
+    msg.mode, msg.value, msg.max_effort = motors.modes, motors.values, motors.efforts
+    return msg
+
+
+@pytest.mark.parametrize("offset_m", [(0.02, 0.0, 0.0), (0.0, -0.015, 0.0)])
+def test_the_assistances_pinch_hold_carries_the_small_cube_from_well_off_centre(offset_m):
+    """Closed 2 cm off along the pinch or 1.5 cm across it and squeezed by effort, the cube drifted out
+    as it was carried; held by position (HandAssist), it stays in the hand through a wobbly carry."""
+    rig = build_rig(EmulatorParams(scene="arat_cube_25mm", start_pose="neutral"), JointHold)
+    try:
+        hold, hand = rig.others[0], HandAssist()
+        hold.target = DESCRIPTION.arm.neutral_rad
+        rig.sim.run_for(0.1)
+        at = np.array(rig.truth("cube_25mm").position) + offset_m
+        pinch = load_object("cube_25mm").grasps[0]
+        rig.sim.publish("HAND_COMMAND", assist_hand(hand.update(0.0, pinch, 0.1, False, True, 0.02)))
+        rig.sim.run_for(1.0)
+        above = grasp_ik(DESCRIPTION, grasp_at(at + [0, 0, 0.12], pinch), DESCRIPTION.arm.neutral_rad)
+        q = grasp_ik(DESCRIPTION, grasp_at(at, pinch), above)
+        move(rig, hold, DESCRIPTION.arm.neutral_rad, above, seconds=2.0)
+        move(rig, hold, above, q, seconds=2.0)
+        rig.sim.publish("HAND_COMMAND", assist_hand(hand.update(1.0, pinch, 0.0, False, True, 0.02)))
+        rig.sim.run_for(1.0)
+        gripped = hand.update(1.0, pinch, 0.0, True, False, 0.02, inner_rad=tuple(rig.last("HAND_STATE").inner))
+        assert gripped.mode == msgs.servo_target_t.HAND_PRESET
+        rig.sim.publish("HAND_COMMAND", assist_hand(gripped))
+        hold.payload_kg = load_object("cube_25mm").mass_kg
+        start, end = at.copy(), at + [0.0, -0.3, 0.15]
+        for f in np.linspace(0.0, 1.0, 300):  # 3 s, with a 1 cm wobble at about 4 Hz
+            wobble = 0.01 * np.array([np.sin(80 * f), np.cos(62 * f), 0.5 * np.sin(46 * f)])
+            q = grasp_ik(DESCRIPTION, grasp_at(start + f * (end - start) + wobble, pinch), q)
+            hold.target = q
+            rig.sim.run_for(0.01)
+        rig.sim.run_for(0.5)
+        carried = rig.truth("cube_25mm")
+        assert carried.touching_hand and not carried.touching_table
+        assert carried.position[1] < at[1] - 0.25 and carried.position[2] > at[2] + 0.1
+    finally:
+        rig.sim.close()
