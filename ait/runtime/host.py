@@ -23,10 +23,6 @@ HEARTBEAT_CHANNEL = "HEARTBEAT"
 HEARTBEAT_PERIOD_US = 1_000_000
 MIN_QUEUE = 30
 QUEUE_SECONDS = 0.5
-# channel -> the last payload found whole and valid on it. The check is a pure function of the bytes,
-# and in lockstep every subscriber of a channel is in this process: the next one gets the same
-# payload and need not check it again (WAM_STATE has four subscribers at 500 Hz).
-_LAST_VALID: dict[str, bytes] = {}
 
 
 @dataclass(frozen=True)
@@ -119,23 +115,19 @@ class ServiceHost:
         msg_type, handler = self._handlers[channel]
         if data[:8] != msg_type._get_packed_fingerprint():
             return self._reject(channel, "wrong fingerprint", now)
-        if _LAST_VALID.get(channel) == data:  # checked as another subscriber of this process got it
+        try:
             msg = msg_type.decode(data)
-        else:
-            try:
-                msg = msg_type.decode(data)
-                # the generated decoders accept a payload cut inside its last string: only a payload
-                # that is exactly the encoding of what it decodes to is whole
-                well_formed = msg.encode() == data
-            except Exception:
-                well_formed = False
-            if not well_formed:
-                return self._reject(channel, "truncated or malformed", now)
-            try:
-                validate(msg)
-            except InvalidMessage as exc:
-                return self._reject(channel, exc.reason, now)
-            _LAST_VALID[channel] = data
+            # the generated decoders accept a payload cut inside its last string: only a payload
+            # that is exactly the encoding of what it decodes to is whole
+            well_formed = msg.encode() == data
+        except Exception:
+            well_formed = False
+        if not well_formed:
+            return self._reject(channel, "truncated or malformed", now)
+        try:
+            validate(msg)
+        except InvalidMessage as exc:
+            return self._reject(channel, exc.reason, now)
         started = time.perf_counter() if self.measures_wall_time else 0.0
         self._guarded(("handler", channel), now, handler, msg, now)
         if self.measures_wall_time:

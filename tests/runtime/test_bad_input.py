@@ -101,22 +101,3 @@ def test_reject_logging_is_throttled_to_one_line_per_channel_and_reason_per_seco
     lines = [r.getMessage() for r in caplog.records if "dropped" in r.getMessage()]
     assert len(lines) == 2
     assert "499 more since the last report" in lines[1]
-
-
-def test_every_subscriber_rejects_a_bad_payload_and_gets_its_own_copy_of_a_good_one():
-    """A payload one subscriber found valid is not checked again for the next (the check depends on
-    the bytes alone); a bad one is still counted by each, and no two handlers share a message."""
-    rng = np.random.default_rng(5)
-    with Lockstep() as sim:
-        receivers = [sim.add(StrictReceiver), sim.add(StrictReceiver)]
-        sim.start()
-        for i in range(60):
-            channel, payload, key = _malformed(i % 6, rng)
-            sim.publish(channel, payload)
-            sim.publish("USER_COMMAND", user_command(i, vx=0.01, source=f"valid {i}"))
-        sim.run_for(0.01)
-        for host in sim.hosts:
-            assert sum(host.rejects.values()) == 60 and host.received == 120
-    first, second = (receiver.commands for receiver in receivers)
-    assert [c.source for c in first] == [c.source for c in second] == [f"valid {i}" for i in range(60)]
-    assert all(a is not b for a, b in zip(first, second))
