@@ -152,8 +152,9 @@ class Autonomy:
         hand = self.hand.update(grasp_velocity, None, np.inf, True, hand_open, dt, quick_release=True)
         return Decision(hand_m.copy(), self.wrist_xyzw, hand, alpha=0.0)
 
-    def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float, inner_rad,
-                    ids=(), probabilities=(), chosen: int = -1) -> Decision:
+    def _unassisted(self, grasp_velocity: float, holding: bool, hand_open: bool, dt: float,
+                    inner_rad: tuple[float, float, float] | None, ids=(), probabilities=(),
+                    chosen: int = -1) -> Decision:
         hand = self.hand.update(grasp_velocity, None, np.inf, holding, hand_open, dt, inner_rad=inner_rad)
         return Decision(None, self.wrist_xyzw, hand, list(ids), list(probabilities), chosen,
                         breakaway=self.breakaway.broken)
@@ -171,7 +172,8 @@ class Autonomy:
     def _feasible(self, chosen: SeenObject, grasps: tuple[Grasp, ...], envelopes: list[Envelope],
                   q: np.ndarray) -> list[bool]:
         """c_kin = 0 of each grasp: a pose the arm reaches (all of an object's grasps in one IK batch)
-        with the preshaped fingers clear of the fixtures; worked out once per object pose."""
+        with the preshaped fingers clear of the fixtures; worked out again once the object has moved
+        or turned."""
         keys = [(chosen.track_id, g.name) for g in grasps]
         stale = [k for k in keys if k not in self._reach or self._moved(self._reach[k][0], chosen)]
         if stale:
