@@ -17,6 +17,11 @@ def multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      aw * bw - ax * bx - ay * by - az * bz], axis=-1)
 
 
+def angle(a: np.ndarray, b: np.ndarray) -> float:
+    """The angle (rad, 0..pi) of the rotation from a to b; q and -q are one rotation."""
+    return 2.0 * float(np.arccos(min(abs(float(np.dot(a, b))), 1.0)))
+
+
 def to_matrix(q: np.ndarray) -> np.ndarray:
     x, y, z, w = np.moveaxis(np.asarray(q, dtype=float), -1, 0)
     return np.stack([

@@ -22,3 +22,11 @@ def test_to_matrix_and_back():
             q = quaternions.from_matrix(rotation.as_matrix())
             assert q[3] >= 0
             np.testing.assert_allclose(abs(np.dot(q, rotation.as_quat())), 1.0, atol=1e-12)
+
+
+def test_angle_is_the_relative_rotations_magnitude_either_sign():
+    a, b = ROTATIONS[:100], ROTATIONS[100:]
+    expected = (a.inv() * b).magnitude()
+    for qa, qb, angle in zip(a.as_quat(), b.as_quat(), expected):
+        assert quaternions.angle(qa, qb) == quaternions.angle(qa, -qb)
+        np.testing.assert_allclose(quaternions.angle(qa, qb), angle, atol=1e-6)

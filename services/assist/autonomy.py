@@ -184,9 +184,8 @@ class Autonomy:
         return [self._reach[k][1] for k in keys]
 
     def _moved(self, checked: SeenObject, now: SeenObject) -> bool:
-        turned = 2.0 * np.arccos(min(abs(float(np.dot(checked.orientation_xyzw, now.orientation_xyzw))), 1.0))
         return (np.linalg.norm(checked.position_m - now.position_m) > self.params.replan_m
-                or turned > self.params.replan_rad)
+                or quaternions.angle(checked.orientation_xyzw, now.orientation_xyzw) > self.params.replan_rad)
 
     def _clear(self, grasp: Grasp, grasp2world: np.ndarray) -> bool:
         preset = preset_of(grasp)

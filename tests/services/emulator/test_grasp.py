@@ -113,6 +113,11 @@ def servo_hand(grasp, mode: int) -> msgs.hand_command_t:
     target = msgs.servo_target_t()
     target.hand_mode, target.hand_velocity, target.hand_preset = mode, 1.0, list(preset_of(grasp))
     target.hand_finger_still = list(grasp.still_fingers)
+    return hand_command_of(target)
+
+
+def hand_command_of(target: msgs.servo_target_t) -> msgs.hand_command_t:
+    """The HAND_COMMAND the servo sends for this target's hand fields."""
     motors = hand_motors(target, DESCRIPTION.hand.inner.velocity_rad_s)
     msg = msgs.hand_command_t()
     msg.mode, msg.value, msg.max_effort = motors.modes, motors.values, motors.efforts
@@ -167,10 +172,7 @@ def assist_hand(action) -> msgs.hand_command_t:
     target = msgs.servo_target_t()
     target.hand_mode, target.hand_velocity, target.squeeze = action.mode, action.velocity, action.squeeze
     target.hand_preset, target.hand_finger_still = list(action.preset), list(action.still)
-    motors = hand_motors(target, DESCRIPTION.hand.inner.velocity_rad_s)
-    msg = msgs.hand_command_t()
-    msg.mode, msg.value, msg.max_effort = motors.modes, motors.values, motors.efforts
-    return msg
+    return hand_command_of(target)
 
 
 @pytest.mark.parametrize("offset_m", [(0.02, 0.0, 0.0), (0.0, -0.015, 0.0)])
