@@ -14,7 +14,7 @@ WORKDIR /src
 COPY . .
 RUN pip install .
 # the servo's compiled numerics, compiled once here into numba's cache rather than at every start
-RUN python -c "import ait.services.servo"
+RUN python -c "import services.servo"
 
 # Refuse to build from bindings that no longer match messages/*.lcm
 RUN python -c "from pathlib import Path; from ait.tools.msggen import generate_python; generate_python(Path('/tmp/msgs'))" \

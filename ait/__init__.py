@@ -2,5 +2,5 @@
 
 ``ait.msgs`` holds the LCM types generated from ``messages/``, ``ait.contract`` the channel
 contract, ``ait.runtime`` the hosts that run services in real time or in lockstep, and
-``ait.services`` the services themselves.
+``services`` the services themselves.
 """

@@ -15,10 +15,10 @@ import numpy as np
 
 from ait.model_library import load_scene
 from ait.robot import load_description
-from ait.services.camera.mirror import OPEN_HAND, Mirror, ObjectPose
-from ait.services.camera.noise import DepthNoise, noisy_depth
-from ait.services.camera.service import IMAGE_SIZES_PX, CameraParams, frame_message
-from ait.services.camera.optics import Intrinsics, camera2world_from_look_at
+from services.camera.mirror import OPEN_HAND, Mirror, ObjectPose
+from services.camera.noise import DepthNoise, noisy_depth
+from services.camera.service import IMAGE_SIZES_PX, CameraParams, frame_message
+from services.camera.optics import Intrinsics, camera2world_from_look_at
 
 STAGES = ("render", "noise", "encode", "total")
 

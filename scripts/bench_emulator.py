@@ -23,8 +23,8 @@ import numpy as np
 
 from ait import msgs
 from ait.runtime import Lockstep
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
 
 AIT = str(Path(sys.executable).with_name("ait"))
 ARAT = EmulatorParams(scene="arat_cube_50mm", start_pose="neutral")

@@ -19,14 +19,14 @@ import numpy as np
 
 from ait.model_library import load_scene
 from ait.robot import load_description
-from ait.services.camera.mirror import HandAngles, Mirror, ObjectPose
-from ait.services.camera.noise import DepthNoise, noisy_depth
-from ait.services.camera.optics import Intrinsics, camera2world_from_look_at
-from ait.services.camera.service import IMAGE_SIZES_PX, CameraParams
-from ait.services.perception.cloud import DepthFrame
-from ait.services.perception.pipeline import STAGES, perceive
-from ait.services.perception.self_filter import RobotFilter, robot_joint_angles
-from ait.services.perception.templates import Templates, cache_path, load_templates
+from services.camera.mirror import HandAngles, Mirror, ObjectPose
+from services.camera.noise import DepthNoise, noisy_depth
+from services.camera.optics import Intrinsics, camera2world_from_look_at
+from services.camera.service import IMAGE_SIZES_PX, CameraParams
+from services.perception.cloud import DepthFrame
+from services.perception.pipeline import STAGES, perceive
+from services.perception.self_filter import RobotFilter, robot_joint_angles
+from services.perception.templates import Templates, cache_path, load_templates
 
 HAND = HandAngles(0.0, (0.9, 0.9, 0.9), (0.3, 0.3, 0.3))
 

@@ -30,9 +30,9 @@ import numpy as np
 
 from ait import msgs
 from ait.runtime import Lockstep
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo import Servo
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.servo import Servo
 
 TARGET_PERIOD_S = 0.02
 STEP_US = 2000

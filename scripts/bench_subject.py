@@ -26,8 +26,8 @@ from ait import msgs
 from ait.bci.population import PROFILES
 from ait.robot import grasp_pose, load_description
 from ait.runtime import Lockstep
-from ait.services.subject import Subject
-from ait.services.subject.service import SubjectParams
+from services.subject import Subject
+from services.subject.service import SubjectParams
 
 NEUTRAL_RAD = load_description().arm.poses_rad["neutral"]
 

@@ -21,7 +21,7 @@ import yaml
 from ait.bci.calibration import simulate_calibration
 from ait.bci.population import PROFILES
 from ait.tools.calibrate import report_path
-from ait.services.calibration.rig import summary
+from services.calibration.rig import summary
 
 
 def main() -> None:

@@ -34,7 +34,7 @@ fi
 
 # Reinstall only when the project's dependencies changed.
 stamp="$venv/.ait-installed"
-digest="$(cat "$repo/pyproject.toml" "$repo/setup.py" | sha256sum | cut -d' ' -f1)"
+digest="$(sha256sum < "$repo/pyproject.toml" | cut -d' ' -f1)"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$digest" ]; then
     echo "setup: installing the project into $venv"
     "$venv/bin/python" -m pip install -q --upgrade pip

@@ -23,15 +23,15 @@ from ait.bci.calibration import simulate_calibration
 from ait.bci.population import SUBJECT_1
 from ait.robot import grasp_pose, load_description
 from ait.runtime import Lockstep
-from ait.services.assist import Assist
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo import Servo
-from ait.services.subject import Subject
-from ait.services.subject.phases import Phase
-from ait.services.subject.service import SubjectParams
+from services.assist import Assist
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.servo import Servo
+from services.subject import Subject
+from services.subject.phases import Phase
+from services.subject.service import SubjectParams
 
 SESSION = 3
 CUBE = "cube_75mm"

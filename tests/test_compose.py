@@ -13,7 +13,7 @@ from ait.cli import build_parser
 from ait.contract import CHANNELS
 from ait.launcher.compose import load_compose
 from ait.runtime.transport import DEFAULT_URL
-from ait.services import REGISTRY, load
+from services import NAMES, load
 
 REPO = Path(__file__).resolve().parents[1]
 COMPOSE_FILE = REPO / "compose.yaml"
@@ -51,9 +51,13 @@ def test_every_command_is_an_ait_subcommand(document):
     assert set(ait_commands()) == set(document["services"]), "the image has the rig's tools as `ait` subcommands"
 
 
+# the calibration experimenter keeps what it records in memory, for the calibration run that hosts it
+LOCKSTEP_ONLY = ("calibration",)
+
+
 def test_every_registered_service_runs_with_contract_channels():
     run = {name: args.service for name, args in ait_commands().items() if args.command == "run"}
-    assert sorted(run.values()) == sorted(REGISTRY), "one compose service per registered service"
+    assert sorted(run.values()) == sorted(set(NAMES) - set(LOCKSTEP_ONLY)), "one compose service per registered service"
     for compose_name, service in run.items():
         service_cls = load(service)
         assert service_cls.name == compose_name, "the compose name is the name its heartbeat gives"

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ait.runtime.params import ParamError, build_params, describe, load_config
 from ait.runtime.transport import LcmUnavailable
-from ait.services import REGISTRY, load
+from services import NAMES, load
 
 
 def add_parser(subparsers) -> None:
@@ -88,7 +88,7 @@ def _overrides_for(name: str, overrides: list[str]) -> list[str]:
 
 
 def _services(args) -> int:
-    for name in sorted(REGISTRY):
+    for name in NAMES:
         cls = load(name)
         summary = (cls.__doc__ or "").strip().partition("\n")[0]
         print(f"{name}: {summary}")

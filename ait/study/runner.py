@@ -24,12 +24,12 @@ from ait.bci.population import PROFILES, SubjectProfile
 from ait.model_library.scenes import load_scene
 from ait.runtime import Lockstep
 from ait.runtime.params import build_params
-from ait.services import load
-from ait.services.assist.service import AssistParams
-from ait.services.decoder.service import DecoderParams
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo.params import ServoParams
-from ait.services.subject.service import SubjectParams
+from services import load
+from services.assist.service import AssistParams
+from services.decoder.service import DecoderParams
+from services.emulator.service import EmulatorParams
+from services.servo.params import ServoParams
+from services.subject.service import SubjectParams
 from ait.study.protocols import PROTOCOLS, release_area_m
 from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
 from ait.study.records import trial_record
@@ -73,7 +73,7 @@ def trials_service(protocol: str, obj: str, mode: str, trials: int, time_limit_s
     try:
         service_cls = load("trials")
     except KeyError:
-        raise RuntimeError("the trials service is not registered in ait.services (issue 8); "
+        raise RuntimeError("the trials service is not registered in services (issue 8); "
                            "this checkout cannot run a study yet") from None
     section = {"protocol": protocol, "object": obj, "mode": mode, "trials": trials}
     if time_limit_s is not None:

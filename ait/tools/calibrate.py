@@ -15,7 +15,7 @@ from pathlib import Path
 import yaml
 
 from ait.bci.population import PROFILES
-from ait.services.calibration.rig import Session, calibrate_on_rig, report_document
+from services.calibration.rig import Session, calibrate_on_rig, report_document
 
 PROFILE_BY_NAME = {profile.name: profile for profile in PROFILES}
 

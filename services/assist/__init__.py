@@ -5,6 +5,6 @@ wrist orientation. Autonomy infused teleoperation (capture envelopes, intent inf
 arbitration, hand assistance) builds on the same service.
 """
 
-from ait.services.assist.service import Assist
+from services.assist.service import Assist
 
 __all__ = ["Assist"]

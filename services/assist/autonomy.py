@@ -23,11 +23,11 @@ from ait.model_library.objects import Grasp, load_object
 from ait.robot.description import RobotDescription
 from ait.robot.fingers import preshape_points
 from ait.robot.ik import IkParams, solve_grasp_poses
-from ait.services.assist.arbitration import BreakAway, BreakAwayParams, arbitration_alpha, blend
-from ait.services.assist.clearance import fingers_clear, fixtures_below
-from ait.services.assist.envelopes import CostGains, Envelope, in_envelope, progress, ranked, world_envelopes
-from ait.services.assist.hand_assist import HandAction, HandAssist, HandAssistParams, preset_of
-from ait.services.assist.intent import goal_posterior
+from services.assist.arbitration import BreakAway, BreakAwayParams, arbitration_alpha, blend
+from services.assist.clearance import fingers_clear, fixtures_below
+from services.assist.envelopes import CostGains, Envelope, in_envelope, progress, ranked, world_envelopes
+from services.assist.hand_assist import HandAction, HandAssist, HandAssistParams, preset_of
+from services.assist.intent import goal_posterior
 
 
 @dataclass(frozen=True)

@@ -17,11 +17,11 @@ from ait import msgs
 from ait.robot import grasp_pose, load_description
 from ait.robot.grip import holds
 from ait.runtime import Input, ParamError, Service, param
-from ait.services.assist.arbitration import BreakAwayParams
-from ait.services.assist.autonomy import Autonomy, AutonomyParams, Decision, SeenObject
-from ait.services.assist.direct import Wrist, direct_status, direct_target
-from ait.services.assist.hand_assist import HandAssistParams
-from ait.services.assist.steady import SteadyObjects
+from services.assist.arbitration import BreakAwayParams
+from services.assist.autonomy import Autonomy, AutonomyParams, Decision, SeenObject
+from services.assist.direct import Wrist, direct_status, direct_target
+from services.assist.hand_assist import HandAssistParams
+from services.assist.steady import SteadyObjects
 
 MODES = ("dc", "ait")
 Target = msgs.servo_target_t

@@ -13,7 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ait.services.assist.autonomy import SeenObject
+from services.assist.autonomy import SeenObject
 
 
 class SteadyObjects:

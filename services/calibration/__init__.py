@@ -1,3 +1,3 @@
-from ait.services.calibration.service import Calibration
+from services.calibration.service import Calibration
 
 __all__ = ["Calibration"]

@@ -21,15 +21,15 @@ from ait.bci.calibration import ASSISTANCE_SCHEDULE, Report, decoded_by, fit_ste
 from ait.bci.ole import OleDecoder
 from ait.bci.population import SubjectProfile
 from ait.runtime import Lockstep
-from ait.services.calibration.service import Calibration, CalibrationParams
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo import Servo
-from ait.services.servo.params import ServoParams
-from ait.services.subject import Subject
-from ait.services.subject.service import SubjectParams
+from services.calibration.service import Calibration, CalibrationParams
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.servo import Servo
+from services.servo.params import ServoParams
+from services.subject import Subject
+from services.subject.service import SubjectParams
 
 AXES = ("vx", "vy", "vz", "grasp")
 

@@ -26,8 +26,8 @@ from ait import msgs
 from ait.bci.intention import ReachTask
 from ait.robot import grasp_pose, load_description
 from ait.runtime import Input, ParamError, Service, param
-from ait.services.assist.direct import Wrist, direct_target
-from ait.services.calibration.trials import arrived, assisted, ideal_velocity, out_and_back
+from services.assist.direct import Wrist, direct_target
+from services.calibration.trials import arrived, assisted, ideal_velocity, out_and_back
 
 MODES = ("watch", "assist", "held_out")
 

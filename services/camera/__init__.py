@@ -1,3 +1,3 @@
-from ait.services.camera.service import Camera
+from services.camera.service import Camera
 
 __all__ = ["Camera"]

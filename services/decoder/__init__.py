@@ -1,3 +1,3 @@
-from ait.services.decoder.service import Decoder
+from services.decoder.service import Decoder
 
 __all__ = ["Decoder"]

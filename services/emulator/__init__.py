@@ -1,3 +1,3 @@
-from ait.services.emulator.service import Emulator
+from services.emulator.service import Emulator
 
 __all__ = ["Emulator"]

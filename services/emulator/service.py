@@ -13,9 +13,9 @@ import numpy as np
 
 from ait import msgs
 from ait.runtime import Input, Periodic, Service, param
-from ait.services.emulator.hand import BarrettHand, hand_params
-from ait.services.emulator.safety import Safety, SafetyLimits
-from ait.services.emulator.world import SceneError, World
+from services.emulator.hand import BarrettHand, hand_params
+from services.emulator.safety import Safety, SafetyLimits
+from services.emulator.world import SceneError, World
 
 OP_RESET, OP_SPAWN, OP_REMOVE, OP_PLACE = (msgs.sim_control_t.OP_RESET, msgs.sim_control_t.OP_SPAWN,
                                            msgs.sim_control_t.OP_REMOVE, msgs.sim_control_t.OP_PLACE)

@@ -16,8 +16,8 @@ from ait.model_library import ModelLibraryError, load_object, load_scene
 from ait.model_library import pybullet_builder as builder
 from ait.robot import PybulletRobot, load_description, load_robot
 from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
-from ait.services.emulator.hand import BarrettHand, Drive, FingerReading, JointDrive
-from ait.services.emulator.safety import MotorOutput
+from services.emulator.hand import BarrettHand, Drive, FingerReading, JointDrive
+from services.emulator.safety import MotorOutput
 
 GRAVITY_M_S2 = 9.81
 PENETRATION_TOLERANCE_M = 0.002  # a new pose may touch other bodies, not sink into them

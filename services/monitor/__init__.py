@@ -1,3 +1,3 @@
-from ait.services.monitor.service import Monitor
+from services.monitor.service import Monitor
 
 __all__ = ["Monitor"]

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from ait import msgs
 from ait.runtime import Input, Periodic, Service, param
-from ait.services.monitor.health import Beat, problems
+from services.monitor.health import Beat, problems
 
 
 @dataclass(frozen=True)

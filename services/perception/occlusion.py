@@ -11,7 +11,7 @@ robot holds or reaches is hidden by the robot's own filter (the service's part).
 
 import numpy as np
 
-from ait.services.perception.cloud import DepthFrame
+from services.perception.cloud import DepthFrame
 
 SEEN_FRACTION = 0.9  # of the readings about an object that must reach it for it to be seen whole
 READ_FRACTION = 0.5  # of the pixels about an object that must have a reading for the frame to tell

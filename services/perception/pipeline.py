@@ -17,14 +17,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import open3d as o3d
 
-from ait.services.perception.cloud import DepthFrame, points_from_depth
-from ait.services.perception.detection import Detection
-from ait.services.perception.plane import Plane, PlaneParams, find_table, standing_on
-from ait.services.perception.recognition import RecognitionParams, recognise, table2world_from_plane
-from ait.services.perception.refine import RefineParams, best_detection
-from ait.services.perception.segment import Candidate, SegmentParams, candidates
-from ait.services.perception.self_filter import RobotFilter
-from ait.services.perception.templates import Templates, load_templates
+from services.perception.cloud import DepthFrame, points_from_depth
+from services.perception.detection import Detection
+from services.perception.plane import Plane, PlaneParams, find_table, standing_on
+from services.perception.recognition import RecognitionParams, recognise, table2world_from_plane
+from services.perception.refine import RefineParams, best_detection
+from services.perception.segment import Candidate, SegmentParams, candidates
+from services.perception.self_filter import RobotFilter
+from services.perception.templates import Templates, load_templates
 
 STAGES = ("cloud", "plane", "self_filter", "segment", "recognise", "refine")
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import open3d as o3d
 
-from ait.services.perception.cloud import BadFrame
+from services.perception.cloud import BadFrame
 
 
 @dataclass(frozen=True)

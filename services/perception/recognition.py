@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from ait.services.perception.plane import Plane
-from ait.services.perception.segment import Candidate
-from ait.services.perception.templates import Templates
+from services.perception.plane import Plane
+from services.perception.segment import Candidate
+from services.perception.templates import Templates
 
 
 @dataclass(frozen=True)

@@ -16,10 +16,10 @@ import numpy as np
 import open3d as o3d
 from scipy.spatial.transform import Rotation
 
-from ait.services.perception.detection import Detection
-from ait.services.perception.recognition import Match
-from ait.services.perception.segment import Candidate
-from ait.services.perception.templates import Templates
+from services.perception.detection import Detection
+from services.perception.recognition import Match
+from services.perception.segment import Candidate
+from services.perception.templates import Templates
 
 REGISTRATION = o3d.pipelines.registration
 

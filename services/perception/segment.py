@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import open3d as o3d
 
-from ait.services.perception.plane import Plane
+from services.perception.plane import Plane
 
 
 @dataclass(frozen=True)

@@ -23,12 +23,12 @@ import numpy as np
 from ait import msgs
 from ait.robot import load_description
 from ait.runtime import Input, Periodic, Service, Trouble, param
-from ait.services.perception.cloud import BadFrame, DepthFrame, decode_frame
-from ait.services.perception.occlusion import seen_in
-from ait.services.perception.pipeline import perceive
-from ait.services.perception.self_filter import RobotFilter, robot_joint_angles
-from ait.services.perception.templates import load_templates
-from ait.services.perception.tracking import Track, Tracker, TrackerParams
+from services.perception.cloud import BadFrame, DepthFrame, decode_frame
+from services.perception.occlusion import seen_in
+from services.perception.pipeline import perceive
+from services.perception.self_filter import RobotFilter, robot_joint_angles
+from services.perception.templates import load_templates
+from services.perception.tracking import Track, Tracker, TrackerParams
 
 WATCH_HZ = 5.0  # OBJECTS' least rate by the contract
 ARM_HISTORY = 250  # WAM_STATEs kept (0.5 s at 500 Hz) to find the arm as it was at a frame's time

@@ -24,7 +24,7 @@ from scipy.optimize import linear_sum_assignment
 from scipy.spatial.transform import Rotation
 
 from ait.runtime.params import param
-from ait.services.perception.detection import Detection
+from services.perception.detection import Detection
 
 POSITION_ROWS = slice(0, None, 2)  # the state is (x, vx, y, vy, z, vz): filterpy's order by dimension
 START_SPEED_SIGMA_M_S = 0.1  # a new object stands still, give or take a push

@@ -1,3 +1,3 @@
-from ait.services.servo.service import Servo
+from services.servo.service import Servo
 
 __all__ = ["Servo"]

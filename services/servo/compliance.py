@@ -15,7 +15,7 @@ import numpy as np
 
 from ait.model_library import load_object
 from ait.model_library.objects import ComplianceProfile, object_types
-from ait.services.servo.task_space import length
+from services.servo.task_space import length
 
 
 def world_force(sensor_force: np.ndarray, flange_rotation: np.ndarray) -> np.ndarray:

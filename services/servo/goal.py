@@ -14,7 +14,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ait import msgs
-from ait.services.servo.task_space import clip_norm, rotated, rotation_error
+from services.servo.task_space import clip_norm, rotated, rotation_error
 
 HOLD, VELOCITY, POSE = (msgs.servo_target_t.TARGET_HOLD, msgs.servo_target_t.TARGET_VELOCITY,
                         msgs.servo_target_t.TARGET_POSE)

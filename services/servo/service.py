@@ -13,15 +13,15 @@ import numpy as np
 from ait import msgs
 from ait.robot import flange_pose, frames_gravity_torques, grasp_pose, link_frames, load_description, point_jacobian
 from ait.runtime import Input, Periodic, Service
-from ait.services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
-from ait.services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
-from ait.services.servo.hand import hand_motors
-from ait.services.servo.joint_control import JointLoop, StallDetector
-from ait.services.servo.limits import clip_to_box, clip_to_joint_range, limit_acceleration, scale_to_speed_limits
-from ait.services.servo.nullspace import away_from_table, toward_pose
-from ait.services.servo.params import ServoParams
-from ait.services.servo.payload import Payload
-from ait.services.servo.task_space import joint_velocities
+from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
+from services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
+from services.servo.hand import hand_motors
+from services.servo.joint_control import JointLoop, StallDetector
+from services.servo.limits import clip_to_box, clip_to_joint_range, limit_acceleration, scale_to_speed_limits
+from services.servo.nullspace import away_from_table, toward_pose
+from services.servo.params import ServoParams
+from services.servo.payload import Payload
+from services.servo.task_space import joint_velocities
 
 CONTROL_PERIOD_S = 0.002  # WAM_STATE's period: the first step's dt
 

@@ -3,6 +3,6 @@
 Its OBJECTS have the same meaning as perception's; assist cannot tell the two apart.
 """
 
-from ait.services.sim_objects.service import SimObjects
+from services.sim_objects.service import SimObjects
 
 __all__ = ["SimObjects"]

@@ -1,3 +1,3 @@
-from ait.services.subject.service import Subject
+from services.subject.service import Subject
 
 __all__ = ["Subject"]

@@ -24,11 +24,11 @@ from ait.model_library import ModelLibraryError, load_object
 from ait.model_library.geometry import bounding_box
 from ait.robot import grasp_pose, jacobian, load_description
 from ait.runtime import Input, ParamError, Periodic, Service, param
-from ait.services.subject.control import ControlLaw, MotorNoise, intended_velocity
-from ait.services.subject.delay import DelayLine
-from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, Task, first_state, goal_of, \
+from services.subject.control import ControlLaw, MotorNoise, intended_velocity
+from services.subject.delay import DelayLine
+from services.subject.phases import Action, Phase, Plan, Seen, SeenObject, Task, first_state, goal_of, \
     hand_aperture, next_state
-from ait.services.subject.sight import Stillness, misjudged
+from services.subject.sight import Stillness, misjudged
 
 PROFILE_BY_NAME = {profile.name: profile for profile in PROFILES}
 PHASES = list(Phase)

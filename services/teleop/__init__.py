@@ -1,3 +1,3 @@
-from ait.services.teleop.service import Teleop
+from services.teleop.service import Teleop
 
 __all__ = ["Teleop"]

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import yaml
 
-from ait.services.teleop.mapping import Command
+from services.teleop.mapping import Command
 from ait.validation import MAX_USER_SPEED_M_S
 
 FIELDS = ("duration_s", "velocity_m_s", "grasp")

@@ -5,6 +5,6 @@ scene's truth; ``marks`` reads an experimenter's keyboard marks for hardware run
 the trials on the bus.
 """
 
-from ait.services.trials.service import Trials
+from services.trials.service import Trials
 
 __all__ = ["Trials"]

@@ -16,7 +16,7 @@ import numpy as np
 
 from ait import msgs
 from ait.model_library import Placement, bounding_box, load_object, load_scene, rest_height
-from ait.services.trials.scoring import Region
+from services.trials.scoring import Region
 
 PROTOCOLS = ("arat", "box_and_blocks", "multi_object")
 ARAT_OBJECTS = ("cube_25mm", "cube_50mm", "cube_75mm", "cube_100mm", "ball_75mm")

@@ -7,19 +7,24 @@ from pathlib import Path
 import pytest
 
 from ait.contract import CHANNELS
-from ait.services import REGISTRY, load
+from services import NAMES, load
 
 SERVICES_DIR = Path(__file__).resolve().parents[2] / "services"
 FORBIDDEN_IMPORTS = {"lcm", "time", "datetime"}
 
 
-@pytest.mark.parametrize("name", sorted(REGISTRY))
+@pytest.mark.parametrize("name", NAMES)
 def test_declarations_name_contract_channels_and_real_methods(name):
     cls = load(name)
     cls.check_declarations()
     assert cls.name == name
     assert {i.channel for i in cls.inputs} | set(cls.outputs) <= CHANNELS.keys()
     assert cls.__doc__, "a service says in one line what it is for"
+
+
+def test_every_service_folder_is_registered():
+    folders = {path.parent.name for path in SERVICES_DIR.glob("*/__init__.py")}
+    assert folders == set(NAMES)
 
 
 def test_an_unknown_service_name_lists_the_known_ones():

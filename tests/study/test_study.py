@@ -10,7 +10,6 @@ import json
 import pytest
 
 from ait.cli import main
-from ait.services import REGISTRY
 from ait.study.files import write_study
 from ait.study.runner import StudyConfig, run_study
 from tests.study.scripted import DESTINATION_M, scripted
@@ -60,7 +59,6 @@ def test_the_command_refuses_an_object_the_protocol_lacks(capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.skipif("trials" not in REGISTRY, reason="the trials service is not registered yet")
 def test_a_short_arat_study_with_the_trials_service(tmp_path, capsys):
     out = tmp_path / "study"
     assert main(["study", "arat", "--subject", "1", "--modes", "ait,dc", "--trials", "1", "--seed", "0",

@@ -1,9 +1,9 @@
 import pytest
 
-from ait.services.assist import Assist
-from ait.services.assist.service import AssistParams
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo.params import ServoParams
+from services.assist import Assist
+from services.assist.service import AssistParams
+from services.emulator.service import EmulatorParams
+from services.servo.params import ServoParams
 from tests.services.servo.conftest import ServoRig
 
 

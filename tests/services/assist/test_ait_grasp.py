@@ -7,12 +7,12 @@ import pytest
 
 from ait import msgs
 from ait.bci.intention import IntentionNoise
-from ait.services.assist import Assist
-from ait.services.assist.service import AssistParams
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo.params import ServoParams
-from ait.services.sim_objects import SimObjects
-from ait.services.sim_objects.service import SimObjectsParams
+from services.assist import Assist
+from services.assist.service import AssistParams
+from services.emulator.service import EmulatorParams
+from services.servo.params import ServoParams
+from services.sim_objects import SimObjects
+from services.sim_objects.service import SimObjectsParams
 from tests.services.servo.conftest import ServoRig, grasp
 
 COMMAND_PERIOD_S = 0.03  # subject 1's bins

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ait.services.assist.arbitration import BreakAway, BreakAwayParams, alpha_offset, arbitration_alpha, blend, slerp
+from services.assist.arbitration import BreakAway, BreakAwayParams, alpha_offset, arbitration_alpha, blend, slerp
 
 ALPHA_MIN, SLOPE = 0.2, 10.0
 

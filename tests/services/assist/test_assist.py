@@ -8,9 +8,9 @@ import pytest
 from ait import msgs
 from ait.robot import grasp_pose
 from ait.runtime import Lockstep, ParamError
-from ait.services.assist import Assist
-from ait.services.assist.service import AssistParams
-from ait.services.servo.task_space import rotation_error
+from services.assist import Assist
+from services.assist.service import AssistParams
+from services.servo.task_space import rotation_error
 from tests.services.servo.conftest import DESCRIPTION, grasp
 
 COMMAND_PERIOD_S = 0.02

@@ -8,7 +8,7 @@ import pytest
 from ait import msgs, quaternions
 from ait.model_library import load_object
 from ait.robot import grasp_pose, load_description
-from ait.services.assist.autonomy import Autonomy, AutonomyParams, SeenObject
+from services.assist.autonomy import Autonomy, AutonomyParams, SeenObject
 
 DESCRIPTION = load_description()
 NEUTRAL = DESCRIPTION.arm.neutral_rad

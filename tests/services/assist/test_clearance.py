@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ait.services.assist.clearance import fingers_clear, fixtures_below
+from services.assist.clearance import fingers_clear, fixtures_below
 
 AREA = ((0.4, -0.6, 0.1), (0.6, -0.4, 0.4))  # above a 10 cm platform, 20 cm square
 PALM_DOWN = np.diag([1.0, -1.0, -1.0, 1.0])  # grasp frame: z down, x along the world's x

@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ait.model_library.objects import load_object
-from ait.services.assist.envelopes import (CostGains, Envelope, grasp_cost, in_envelope, progress, ranked,
+from services.assist.envelopes import (CostGains, Envelope, grasp_cost, in_envelope, progress, ranked,
                                            rotation_cost, translation_cost, world_envelopes)
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])

@@ -7,7 +7,7 @@ import pytest
 
 from ait import msgs
 from ait.model_library.objects import load_object
-from ait.services.assist.hand_assist import HandAssist, HandAssistParams, preset_of
+from services.assist.hand_assist import HandAssist, HandAssistParams, preset_of
 
 Status, Target = msgs.assist_status_t, msgs.servo_target_t
 GRASP = load_object("cube_50mm").grasps[0]

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ait.services.assist.intent import goal_posterior
+from services.assist.intent import goal_posterior
 
 START = np.zeros(3)
 GOALS = np.array([[0.2, 0.0, 0.0], [0.0, 0.2, 0.0]])

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from ait.services.assist.autonomy import SeenObject
-from ait.services.assist.steady import SteadyObjects
+from services.assist.autonomy import SeenObject
+from services.assist.steady import SteadyObjects
 
 UPRIGHT = np.array([0.0, 0.0, 0.0, 1.0])
 

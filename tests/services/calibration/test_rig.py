@@ -11,11 +11,11 @@ from ait.bci.population import SUBJECT_1, SUBJECT_2
 from ait.cli import main
 from ait.runtime import Lockstep
 from ait.tools.calibrate import report_path, step1_path
-from ait.services.calibration.rig import Session, calibrate_on_rig
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
-from ait.services.subject import Subject
-from ait.services.subject.service import SubjectParams
+from services.calibration.rig import Session, calibrate_on_rig
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
+from services.subject import Subject
+from services.subject.service import SubjectParams
 from tests.services.subject.conftest import StillArm
 
 # the shortest session that stays well posed: with 3 observation targets, some sessions' step-1 decoder

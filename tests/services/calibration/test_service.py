@@ -7,9 +7,9 @@ import pytest
 from ait import msgs
 from ait.bci.population import SUBJECT_1
 from ait.runtime import ParamError
-from ait.services.calibration import Calibration
-from ait.services.calibration.rig import run_block
-from ait.services.calibration.service import CalibrationParams
+from services.calibration import Calibration
+from services.calibration.rig import run_block
+from services.calibration.service import CalibrationParams
 
 
 def test_its_declarations_name_contract_channels_and_real_methods():

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ait.bci.intention import ReachTask
-from ait.services.calibration.trials import Trial, arrived, assisted, ideal_velocity, out_and_back, shell_target
+from services.calibration.trials import Trial, arrived, assisted, ideal_velocity, out_and_back, shell_target
 
 CENTRE_M = np.array([0.52, 0.0, 0.40])
 

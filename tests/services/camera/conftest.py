@@ -12,9 +12,9 @@ from ait import msgs
 from ait.model_library import Placement, load_scene
 from ait.robot import load_description
 from ait.runtime import Lockstep
-from ait.services.camera import Camera
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
+from services.camera import Camera
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
 
 NEUTRAL_RAD = load_description().arm.neutral_rad
 RAY_BATCH = 10_000  # PyBullet answers at most 16383 rays at a time

@@ -10,10 +10,10 @@ from ait.model_library import IDENTITY, Placement
 from ait.robot import grasp_pose, load_description
 from ait.runtime import Lockstep
 from ait.runtime.host import ServiceHost
-from ait.services.camera import Camera
-from ait.services.camera.noise import DepthNoise
-from ait.services.camera.service import CameraParams
-from ait.services.emulator.service import EmulatorParams
+from services.camera import Camera
+from services.camera.noise import DepthNoise
+from services.camera.service import CameraParams
+from services.emulator.service import EmulatorParams
 from ait.validation import validate
 from tests.services.camera.conftest import CameraRig, sim_truth, wam_state
 

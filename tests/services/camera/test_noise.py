@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from ait.services.camera.noise import DepthNoise, noisy_depth
+from services.camera.noise import DepthNoise, noisy_depth
 
 NOISE = DepthNoise()
 

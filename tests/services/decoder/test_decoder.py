@@ -8,8 +8,8 @@ from ait import msgs
 from ait.bci.decoder import DecoderFileError
 from ait.bci.population import SUBJECT_2
 from ait.runtime import Lockstep, ParamError
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams, command
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams, command
 from ait.validation import validate
 from tests.services.decoder.bins import PROFILE, collect, metrics, publish_bins
 

@@ -6,8 +6,8 @@ import numpy as np
 
 from ait import msgs
 from ait.runtime import Lockstep
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
 from tests.services.decoder.bins import BIN_US, PROFILE, collect, metrics, neural_bins, session_counts
 
 # bins 0-9, 13-19 (3 lost), 25-29 (5 lost), then the source restarts at 0-4 (none lost)

@@ -12,8 +12,8 @@ import pytest
 
 from ait import msgs
 from ait.runtime import Lockstep
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
 from ait.tools.lcm_install import native_binary
 from ait.tools.replay import replay
 from tests.fixtures.bus import Heartbeats, ait_command, private_url, start_service, stop

@@ -3,8 +3,8 @@ import pytest
 from ait import msgs
 from ait.contract import CHANNELS
 from ait.runtime import Lockstep
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
 
 
 class Rig:

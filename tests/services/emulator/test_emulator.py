@@ -9,9 +9,9 @@ import pytest
 from ait import msgs
 from ait.robot import grasp_pose, load_description
 from ait.runtime import Lockstep
-from ait.services.emulator import Emulator
-from ait.services.emulator.safety import ACTIVE, FAULT_TIMEOUT, FAULT_VELOCITY, IDLE
-from ait.services.emulator.service import EmulatorParams
+from services.emulator import Emulator
+from services.emulator.safety import ACTIVE, FAULT_TIMEOUT, FAULT_VELOCITY, IDLE
+from services.emulator.service import EmulatorParams
 from tests.fixtures.services import JointHold
 
 NEUTRAL = EmulatorParams(scene="empty", start_pose="neutral")

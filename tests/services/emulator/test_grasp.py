@@ -8,9 +8,9 @@ from scipy.spatial.transform import Rotation
 from ait import msgs
 from ait.model_library import load_object
 from ait.robot import grasp_pose, load_description
-from ait.services.assist.hand_assist import HandAssist, preset_of
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo.hand import hand_motors
+from services.assist.hand_assist import HandAssist, preset_of
+from services.emulator.service import EmulatorParams
+from services.servo.hand import hand_motors
 from tests.fixtures.ik import grasp_ik
 from tests.fixtures.services import JointHold
 from tests.services.emulator.conftest import build_rig

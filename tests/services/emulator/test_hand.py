@@ -1,6 +1,6 @@
 import pytest
 
-from ait.services.emulator.hand import (MODE_IDLE, MODE_POSITION, MODE_VELOCITY, BarrettHand, Drive, FingerReading,
+from services.emulator.hand import (MODE_IDLE, MODE_POSITION, MODE_VELOCITY, BarrettHand, Drive, FingerReading,
                                         HandParams, JointDrive)
 
 P = HandParams()

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from ait.services.emulator.safety import (ACTIVE, FAULT_TIMEOUT, FAULT_TORQUE, FAULT_VELOCITY, IDLE, Safety,
+from services.emulator.safety import (ACTIVE, FAULT_TIMEOUT, FAULT_TORQUE, FAULT_VELOCITY, IDLE, Safety,
                                           SafetyLimits)
 
 LIMITS = SafetyLimits(velocity_rad_s=np.array([0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5]),

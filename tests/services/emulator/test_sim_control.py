@@ -6,7 +6,7 @@ import math
 import pytest
 
 from ait import msgs
-from ait.services.emulator.service import EmulatorParams
+from services.emulator.service import EmulatorParams
 from tests.services.emulator.test_grasp import sim_control
 
 OP = msgs.sim_control_t

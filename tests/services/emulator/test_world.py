@@ -5,7 +5,7 @@ import pybullet
 import pytest
 
 from ait.robot import load_description, load_robot
-from ait.services.emulator.world import World
+from services.emulator.world import World
 
 DESCRIPTION = load_description()
 

@@ -1,8 +1,8 @@
 from ait import msgs
 from ait.runtime import Lockstep
-from ait.services.monitor import Monitor
-from ait.services.monitor.health import Beat, problems
-from ait.services.monitor.service import MonitorParams
+from services.monitor import Monitor
+from services.monitor.health import Beat, problems
+from services.monitor.service import MonitorParams
 from tests.fixtures.services import Pinger
 
 RUNNING, DEGRADED, STOPPING = (msgs.heartbeat_t.STATE_RUNNING, msgs.heartbeat_t.STATE_DEGRADED,

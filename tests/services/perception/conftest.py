@@ -6,12 +6,12 @@ import pytest
 
 from ait.model_library import IDENTITY, load_scene
 from ait.robot import load_description
-from ait.services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
-from ait.services.camera.noise import DepthNoise, noisy_depth
-from ait.services.camera.optics import Intrinsics, camera2world_from_look_at
-from ait.services.camera.service import CameraParams
-from ait.services.perception.cloud import DepthFrame
-from ait.services.perception.self_filter import RobotFilter, robot_joint_angles
+from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
+from services.camera.noise import DepthNoise, noisy_depth
+from services.camera.optics import Intrinsics, camera2world_from_look_at
+from services.camera.service import CameraParams
+from services.perception.cloud import DepthFrame
+from services.perception.self_filter import RobotFilter, robot_joint_angles
 
 DESCRIPTION = load_description()
 NEUTRAL_RAD = DESCRIPTION.arm.neutral_rad

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from ait.services.camera.optics import Intrinsics
-from ait.services.camera.service import frame_message
-from ait.services.perception.cloud import BadFrame, decode_frame, points_from_depth
+from services.camera.optics import Intrinsics
+from services.camera.service import frame_message
+from services.perception.cloud import BadFrame, decode_frame, points_from_depth
 from tests.services.perception.conftest import TABLE, joint_angles
 
 

@@ -5,9 +5,9 @@ without the hand seen."""
 import numpy as np
 import pytest
 
-from ait.services.camera.optics import Intrinsics
-from ait.services.perception.cloud import DepthFrame
-from ait.services.perception.occlusion import seen_in
+from services.camera.optics import Intrinsics
+from services.perception.cloud import DepthFrame
+from services.perception.occlusion import seen_in
 from tests.fixtures.ik import grasp_ik, palm_down_at
 from tests.services.perception.conftest import CUBE_75MM_HALF_M, DESCRIPTION, NEUTRAL_RAD, TABLE, cube
 

@@ -6,9 +6,9 @@ import itertools
 import numpy as np
 import pytest
 
-from ait.services.camera.mirror import HandAngles, ObjectPose
-from ait.services.perception.pipeline import STAGES, perceive
-from ait.services.perception.templates import TemplateParams, load_templates
+from services.camera.mirror import HandAngles, ObjectPose
+from services.perception.pipeline import STAGES, perceive
+from services.perception.templates import TemplateParams, load_templates
 from tests.fixtures.ik import grasp_ik, palm_down_at
 from tests.services.perception.conftest import CUBE_75MM_HALF_M, DESCRIPTION, NEUTRAL_RAD, TABLE, cube, joint_angles
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from ait.services.perception.cloud import BadFrame, points_from_depth
-from ait.services.perception.plane import Plane, find_table, standing_on
+from services.perception.cloud import BadFrame, points_from_depth
+from services.perception.plane import Plane, find_table, standing_on
 from tests.fixtures.ik import grasp_ik, palm_down_at
 from tests.services.perception.conftest import DESCRIPTION, NEUTRAL_RAD, arat_scene
 

@@ -8,11 +8,11 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ait.model_library import Box, load_object
-from ait.services.perception.plane import Plane
-from ait.services.perception.recognition import recognise, table2world_from_plane
-from ait.services.perception.refine import best_detection, refine, resting_pose
-from ait.services.perception.segment import candidates
-from ait.services.perception.templates import load_templates, primitive_surface, surface_points
+from services.perception.plane import Plane
+from services.perception.recognition import recognise, table2world_from_plane
+from services.perception.refine import best_detection, refine, resting_pose
+from services.perception.segment import candidates
+from services.perception.templates import load_templates, primitive_surface, surface_points
 
 FLAT = Plane(np.array([0.0, 0.0, 1.0]), 0.0)
 TOWARD_CAMERA = np.array([-0.6, 0.0, 0.8])  # the rig's camera looks down at about 55 deg from behind

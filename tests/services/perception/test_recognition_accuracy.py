@@ -11,8 +11,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ait.model_library import bounding_box, load_object, rest_height
-from ait.services.camera.mirror import ObjectPose
-from ait.services.perception.pipeline import perceive
+from services.camera.mirror import ObjectPose
+from services.perception.pipeline import perceive
 from tests.services.perception.conftest import TABLE, joint_angles
 
 ARAT = ("cube_25mm", "cube_50mm", "cube_75mm", "cube_100mm", "ball_75mm")

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from ait.services.perception.plane import Plane
-from ait.services.perception.segment import candidates
+from services.perception.plane import Plane
+from services.perception.segment import candidates
 
 TABLE_PLANE = Plane(np.array([0.0, 0.0, 1.0]), 0.0)
 

@@ -4,9 +4,9 @@ import numpy as np
 import pybullet
 import pytest
 
-from ait.services.camera.mirror import HandAngles
-from ait.services.perception.cloud import points_from_depth
-from ait.services.perception.plane import find_table, standing_on
+from services.camera.mirror import HandAngles
+from services.perception.cloud import points_from_depth
+from services.perception.plane import find_table, standing_on
 from tests.services.perception.conftest import NEUTRAL_RAD, TABLE, joint_angles
 
 PRESHAPED = HandAngles(0.4, (0.9, 1.0, 1.1), (0.3, 0.35, 0.4))

@@ -11,10 +11,10 @@ import pytest
 from ait import msgs
 from ait.robot import load_description
 from ait.runtime import Lockstep
-from ait.services.camera import Camera
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.perception.service import Perception, PerceptionParams
+from services.camera import Camera
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.perception.service import Perception, PerceptionParams
 from tests.fixtures.ik import grasp_ik, palm_down_at
 from tests.fixtures.services import JointHold
 from tests.services.camera.conftest import sim_truth, wam_state

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ait.model_library import load_object
-from ait.services.perception.templates import (
+from services.perception.templates import (
     TemplateParams, build_templates, cache_path, load_templates, recognisable_types, surface_points, yaw_steps)
 from tests.fixtures.model_library import LibraryCopy
 

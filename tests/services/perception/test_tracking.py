@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ait.services.perception.detection import Detection
-from ait.services.perception.tracking import Tracker, TrackerParams, smoothed_orientation
+from services.perception.detection import Detection
+from services.perception.tracking import Tracker, TrackerParams, smoothed_orientation
 
 FRAME_US = 100_000  # 10 Hz
 START_US = 1_000_000

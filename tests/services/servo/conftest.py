@@ -8,10 +8,10 @@ import pytest
 from ait import msgs
 from ait.robot import elbow_position, grasp_pose, load_description
 from ait.runtime import Lockstep
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo import Servo
-from ait.services.servo.params import ServoParams
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.servo import Servo
+from services.servo.params import ServoParams
 from tests.services.emulator.conftest import Rig
 
 DESCRIPTION = load_description()

@@ -5,10 +5,10 @@ import pytest
 
 from ait import msgs
 from ait.robot import elbow_position, link_frames, load_description
-from ait.services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
-from ait.services.servo.hand import IDLE, POSITION, VELOCITY, hand_motors
-from ait.services.servo.joint_control import JointLoop, StallDetector
-from ait.services.servo.nullspace import away_from_table, toward_pose
+from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
+from services.servo.hand import IDLE, POSITION, VELOCITY, hand_motors
+from services.servo.joint_control import JointLoop, StallDetector
+from services.servo.nullspace import away_from_table, toward_pose
 
 DESCRIPTION = load_description()
 

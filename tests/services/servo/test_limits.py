@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ait.services.servo.limits import (braking_speed, clip_to_box, clip_to_joint_range, limit_acceleration,
+from services.servo.limits import (braking_speed, clip_to_box, clip_to_joint_range, limit_acceleration,
                                        scale_to_speed_limits)
 
 LOWER, UPPER = np.array([0.0, 0.0, 0.0]), np.array([1.0, 1.0, 1.0])

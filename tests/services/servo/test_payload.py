@@ -5,7 +5,7 @@ import pytest
 
 from ait import msgs
 from ait.robot.grip import fingers_touching
-from ait.services.servo.payload import Payload
+from services.servo.payload import Payload
 
 G = 9.81
 

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.services.emulator.safety import ACTIVE
-from ait.services.servo.params import ServoParams
-from ait.services.servo.task_space import rotation_error
+from services.emulator.safety import ACTIVE
+from services.servo.params import ServoParams
+from services.servo.task_space import rotation_error
 from tests.services.servo.conftest import DESCRIPTION, Target, elbow_height, grasp, joints, target
 
 PARAMS = ServoParams()

@@ -6,8 +6,8 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.robot import jacobian, load_description
-from ait.services.servo.goal import HOLD, POSE, ROTATION, TRANSLATION, VELOCITY, AxisCommand, Gains, follow
-from ait.services.servo.task_space import clip_norm, joint_velocities, rotated, rotation_error, rotation_vector, solve
+from services.servo.goal import HOLD, POSE, ROTATION, TRANSLATION, VELOCITY, AxisCommand, Gains, follow
+from services.servo.task_space import clip_norm, joint_velocities, rotated, rotation_error, rotation_vector, solve
 
 DESCRIPTION = load_description()
 
@@ -102,7 +102,7 @@ def test_a_pose_is_approached_at_most_at_the_max_speed_plus_the_feed_forward():
 
 
 def test_a_target_that_is_no_pose_has_no_orientation_to_read():
-    from ait.services.servo.goal import axis_commands
+    from services.servo.goal import axis_commands
     msg = msgs.servo_target_t()  # quaternion all zero: only a pose needs one
     translation, rotation = axis_commands(msg)
     assert translation.mode == rotation.mode == HOLD

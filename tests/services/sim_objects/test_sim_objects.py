@@ -8,10 +8,10 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.runtime import Lockstep, ParamError
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.sim_objects import SimObjects
-from ait.services.sim_objects.service import SimObjectsParams, seen_yaw
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.sim_objects import SimObjects
+from services.sim_objects.service import SimObjectsParams, seen_yaw
 
 
 def run(params: SimObjectsParams, seconds: float = 2.0, seed: int = 1):

@@ -5,14 +5,14 @@ import pytest
 
 from ait import msgs
 from ait.robot import grasp_pose, load_description
-from ait.services.assist import Assist
-from ait.services.assist.service import AssistParams
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo.params import ServoParams
-from ait.services.subject import Subject
-from ait.services.subject.service import SubjectParams
+from services.assist import Assist
+from services.assist.service import AssistParams
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
+from services.emulator.service import EmulatorParams
+from services.servo.params import ServoParams
+from services.subject import Subject
+from services.subject.service import SubjectParams
 from tests.services.servo.conftest import ServoRig
 from tests.services.subject.conftest import CALIBRATION_SEED
 

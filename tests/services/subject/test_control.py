@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from ait.services.subject.control import ControlLaw, MotorNoise, intended_velocity
+from services.subject.control import ControlLaw, MotorNoise, intended_velocity
 
 LAW = ControlLaw(gain_per_s=2.0, max_speed_m_s=0.15, damping=0.5, grasp_gain=4.0)
 STILL = np.zeros(3)

@@ -1,6 +1,6 @@
 import pytest
 
-from ait.services.subject.delay import DelayLine
+from services.subject.delay import DelayLine
 
 
 def test_the_view_is_the_sample_in_force_at_the_time_asked():

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from ait.services.subject.phases import Action, Phase, Plan, Seen, SeenObject, State, Task, first_state, goal_of, \
+from services.subject.phases import Action, Phase, Plan, Seen, SeenObject, State, Task, first_state, goal_of, \
     hand_aperture, next_state
-from ait.services.subject.sight import Stillness
+from services.subject.sight import Stillness
 
 PLAN = Plan(rest_m=(0.5, 0.0, 0.4))
 CUBE_M = np.array([0.5, 0.1, 0.04])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ait.services.subject.sight import misjudged
+from services.subject.sight import misjudged
 
 
 def test_the_hand_seems_farther_along_the_line_of_sight_by_the_error():

@@ -7,10 +7,10 @@ from ait import msgs
 from ait.bci.population import SUBJECT_1, SUBJECT_2, rates_hz
 from ait.robot import grasp_pose, jacobian, load_description
 from ait.runtime import Lockstep, ParamError
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
-from ait.services.subject import Subject
-from ait.services.subject.service import SubjectParams, aim_height_m
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
+from services.subject import Subject
+from services.subject.service import SubjectParams, aim_height_m
 from tests.services.subject.conftest import CALIBRATION_SEED, NEUTRAL_RAD, StillArm
 
 DESCRIPTION = load_description()

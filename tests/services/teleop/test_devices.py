@@ -10,9 +10,9 @@ import pytest
 
 from ait import msgs
 from ait.runtime import Lockstep
-from ait.services.teleop import Teleop
-from ait.services.teleop.devices import DeviceUnavailable
-from ait.services.teleop.service import TeleopParams
+from services.teleop import Teleop
+from services.teleop.devices import DeviceUnavailable
+from services.teleop.service import TeleopParams
 from tests.fixtures.bus import ait_command
 from tests.services.teleop.virtual_gamepad import VirtualGamepad
 

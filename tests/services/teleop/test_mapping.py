@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from ait.services.teleop.mapping import Command, GamepadLayout, command_from_gamepad, command_from_keys, deadband
+from services.teleop.mapping import Command, GamepadLayout, command_from_gamepad, command_from_keys, deadband
 
 SPEED = 0.2  # m/s
 XBOX = GamepadLayout(axes=(1, 0, 4), signs=(-1.0, -1.0, -1.0), close_button=5, open_button=4)

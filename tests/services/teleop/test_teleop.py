@@ -4,9 +4,9 @@ import pytest
 
 from ait import msgs
 from ait.runtime import Lockstep, ParamError
-from ait.services.teleop import Teleop
-from ait.services.teleop.script import ScriptError, load_script
-from ait.services.teleop.service import TeleopParams
+from services.teleop import Teleop
+from services.teleop.script import ScriptError, load_script
+from services.teleop.service import TeleopParams
 
 REPO = Path(__file__).resolve().parents[3]
 # 100 ms out along x closing the hand, then 60 ms along y opening it: 8 ticks a loop at 50 Hz

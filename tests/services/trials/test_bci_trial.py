@@ -5,18 +5,18 @@ import pytest
 
 from ait import msgs
 from ait.runtime import Lockstep
-from ait.services.assist import Assist
-from ait.services.assist.service import AssistParams
-from ait.services.decoder import Decoder
-from ait.services.decoder.service import DecoderParams
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo import Servo
-from ait.services.sim_objects import SimObjects
-from ait.services.subject import Subject
-from ait.services.subject.service import SubjectParams
-from ait.services.trials import Trials
-from ait.services.trials.service import TrialsParams
+from services.assist import Assist
+from services.assist.service import AssistParams
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.servo import Servo
+from services.sim_objects import SimObjects
+from services.subject import Subject
+from services.subject.service import SubjectParams
+from services.trials import Trials
+from services.trials.service import TrialsParams
 from ait.study.protocols import PROTOCOLS, release_area_m
 from tests.services.subject.conftest import CALIBRATION_SEED, decoder_path  # noqa: F401 - the fixture
 

@@ -5,7 +5,7 @@ import io
 import pytest
 
 from ait import msgs
-from ait.services.trials.marks import LineReader, Mark, mark_from_line
+from services.trials.marks import LineReader, Mark, mark_from_line
 
 E = msgs.trial_event_t
 

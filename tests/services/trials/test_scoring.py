@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.services.trials.scoring import Region, Rules, Scorer, Seen, summarize
+from services.trials.scoring import Region, Rules, Scorer, Seen, summarize
 
 E = msgs.trial_event_t
 DT = 0.02  # SIM_TRUTH's 50 Hz

@@ -6,12 +6,12 @@ import pytest
 
 from ait import msgs
 from ait.runtime import Lockstep, ParamError
-from ait.services.assist import Assist
-from ait.services.emulator import Emulator
-from ait.services.emulator.service import EmulatorParams
-from ait.services.servo import Servo
-from ait.services.trials import Trials
-from ait.services.trials.service import TrialsParams
+from services.assist import Assist
+from services.emulator import Emulator
+from services.emulator.service import EmulatorParams
+from services.servo import Servo
+from services.trials import Trials
+from services.trials.service import TrialsParams
 
 E, T = msgs.trial_event_t, msgs.task_t
 FAST = dict(settle_s=0.3, inter_trial_s=0.3)  # short pauses: the tests are about the sequence
