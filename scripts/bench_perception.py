@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ait.model_library import load_scene
-from ait.robot import load_description
+from ait.robot.description import load_description
 from services.camera.mirror import HandAngles, Mirror, ObjectPose
 from services.camera.noise import DepthNoise, noisy_depth
 from services.camera.optics import Intrinsics, camera2world_from_look_at

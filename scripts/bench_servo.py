@@ -157,8 +157,9 @@ def main() -> None:
               f"max {rt['gap_max_ms']:.2f} ms; SERVO_TARGET to WAM_COMMAND p50 {rt['latency_p50_ms']:.2f} ms "
               f"p99 {rt['latency_p99_ms']:.2f} ms over {rt['targets']} targets")
         p50s, p99s = rt["step_ms"].T
-        print(f"real time, the servo's own step compute time (its heartbeats, 1 s windows): p50 {np.median(p50s):.3f} ms, "
-              f"p99 median {np.median(p99s):.3f} ms, worst window {p99s.max():.3f} ms over {len(p99s)} windows")
+        print(f"real time, the servo's own step compute time (its heartbeats, 1 s windows): "
+              f"p50 {np.median(p50s):.3f} ms, p99 median {np.median(p99s):.3f} ms, "
+              f"worst window {p99s.max():.3f} ms over {len(p99s)} windows")
 
 
 if __name__ == "__main__":

@@ -24,7 +24,8 @@ import numpy as np
 
 from ait import msgs
 from ait.bci.population import PROFILES
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from ait.runtime import Lockstep
 from services.subject import Subject
 from services.subject.service import SubjectParams

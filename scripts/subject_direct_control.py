@@ -21,7 +21,8 @@ import numpy as np
 from ait import msgs
 from ait.bci.calibration import simulate_calibration
 from ait.bci.population import SUBJECT_1
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from ait.runtime import Lockstep
 from services.assist import Assist
 from services.decoder import Decoder

@@ -66,7 +66,7 @@ class Decoder(ABC):
     def _step(self, rates_hz: np.ndarray) -> np.ndarray:
         """Smoothed rates to the normalised velocity u."""
 
-    def _reset_state(self) -> None:
+    def _reset_state(self) -> None:  # noqa: B027 - most decoders have no state of their own
         """Decoders with their own state (the Kalman filter) clear it here."""
 
     @abstractmethod

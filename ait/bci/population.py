@@ -4,8 +4,9 @@ Each channel fires f_i = b0_i + m_i p_i . u with u the normalised velocity of
 :mod:`ait.bci.encoding` (translation / 0.15 m/s, grasp as is), p_i a preferred direction uniform
 on the 4-D unit sphere and m_i the modulation depth (Hz at |u| = 1). A gamma-distributed
 per-bin factor on the rate (mean 1, so the tuning is kept) makes the counts over-dispersed as
-real threshold crossings are (Fano factor above 1), and dead channels never cross threshold. Sessions differ by baseline drift,
-a small rotation and rescaling of the tuning and a few more lost channels.
+real threshold crossings are (Fano factor above 1), and dead channels never cross threshold.
+Sessions differ by baseline drift, a small rotation and rescaling of the tuning and a few more lost
+channels.
 """
 
 from dataclasses import dataclass, replace

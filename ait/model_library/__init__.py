@@ -9,8 +9,27 @@ from ait.model_library.fields import ModelLibraryError
 from ait.model_library.files import LIBRARY_ENV_VAR, library_folder
 from ait.model_library.geometry import IDENTITY, all_shapes, bounding_box, rest_height
 from ait.model_library.objects import (
-    Affordances, Box, CaptureCone, ComplianceProfile, Cylinder, Fill, Friction, Grasp, Hinge, Link,
-    ObjectModel, Pour, Preshape, Quaternion, Shape, Sphere, Symmetry, Vec3, load_object, object_types)
+    Affordances,
+    Box,
+    CaptureCone,
+    ComplianceProfile,
+    Cylinder,
+    Fill,
+    Friction,
+    Grasp,
+    Hinge,
+    Link,
+    ObjectModel,
+    Pour,
+    Preshape,
+    Quaternion,
+    Shape,
+    Sphere,
+    Symmetry,
+    Vec3,
+    load_object,
+    object_types,
+)
 from ait.model_library.scenes import ROBOT_START_POSES, Placement, Scene, load_scene, scene_names
 
 __all__ = [

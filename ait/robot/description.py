@@ -9,7 +9,8 @@ The file is validated on load and refused with :class:`RobotDescriptionError`, w
 the file, the field and the reason, so that a bad edit never reaches the emulator or the servo.
 """
 
-from dataclasses import dataclass, fields as dataclass_fields
+from dataclasses import dataclass
+from dataclasses import fields as dataclass_fields
 from pathlib import Path
 from typing import NoReturn
 

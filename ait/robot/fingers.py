@@ -8,8 +8,16 @@ import functools
 import numpy as np
 
 from ait.robot.description import RobotDescription
-from ait.robot.links import FINGER_LINKS, GRASP_LINK, INNER_JOINTS, OUTER_JOINTS, PALM_LINK, SPREAD_JOINTS
-from ait.robot.links import link_transforms, robot_links
+from ait.robot.links import (
+    FINGER_LINKS,
+    GRASP_LINK,
+    INNER_JOINTS,
+    OUTER_JOINTS,
+    PALM_LINK,
+    SPREAD_JOINTS,
+    link_transforms,
+    robot_links,
+)
 
 POINTS_PER_LINK = 4  # from the joint to the link's far end: a link across a fixture's edge is caught
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ait.compiled import F, M, T3, T4, V, compiled
+from ait.compiled import T3, T4, F, M, V, compiled
 from ait.robot.description import N_ARM_JOINTS, RobotDescription
 from ait.robot.inertia import combined, shapes_inertial
 from ait.robot.links import FLANGE_LINK, GRASP_LINK, carried_inertial, link_transforms, robot_links

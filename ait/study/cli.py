@@ -86,8 +86,10 @@ def _realtime(config, args, progress: Progress):
     result = StudyResult()
     for obj in config.object_names:
         before = len(result.records)
-        pairs = run_realtime_block(config, obj, config.modes[0], args.url, not args.no_start_trials,
-                                   lambda ended, wall_s: progress.update(before + ended, f"{obj} real time"))
+        def report(ended: int, wall_s: float, obj=obj, before=before) -> None:
+            progress.update(before + ended, f"{obj} real time")
+
+        pairs = run_realtime_block(config, obj, config.modes[0], args.url, not args.no_start_trials, report)
         result.records.extend(record for record, _ in pairs)
         result.trials.extend(trial for _, trial in pairs)
     return result

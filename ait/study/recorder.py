@@ -9,7 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ait import msgs
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from ait.study.records import ENDINGS, TrialEvent, event_from_message, split_trials, window
 
 CHANNELS = ("TRIAL_EVENT", "WAM_STATE", "TASK", "SIM_TRUTH")

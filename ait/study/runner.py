@@ -24,15 +24,15 @@ from ait.bci.population import PROFILES, SubjectProfile
 from ait.model_library.scenes import load_scene
 from ait.runtime import Lockstep
 from ait.runtime.params import build_params
+from ait.study.protocols import PROTOCOLS, release_area_m
+from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
+from ait.study.records import trial_record
 from services import load
 from services.assist.service import AssistParams
 from services.decoder.service import DecoderParams
 from services.emulator.service import EmulatorParams
 from services.servo.params import ServoParams
 from services.subject.service import SubjectParams
-from ait.study.protocols import PROTOCOLS, release_area_m
-from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
-from ait.study.records import trial_record
 
 DEFAULT_TIME_LIMIT_S = 120.0  # the paper's two minutes, when the experimenter's own is unknown
 SLACK_PER_TRIAL_S = 30.0  # for resets between trials: past this the study stops waiting

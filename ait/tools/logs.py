@@ -9,7 +9,7 @@ import struct
 import sys
 from collections import Counter
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import lcm
@@ -130,7 +130,7 @@ def format_summary(summary: LogSummary) -> str:
 def _headline(summary: LogSummary) -> str:
     if not summary.channels:
         return f"{summary.path}: no events"
-    start = datetime.fromtimestamp(summary.first_utime / 1e6, timezone.utc)
+    start = datetime.fromtimestamp(summary.first_utime / 1e6, UTC)
     channels = f"{len(summary.channels)} channel" + "s" * (len(summary.channels) > 1)
     return (f"{summary.path}: {summary.event_count} events on {channels} over "
             f"{summary.duration_s:.3f} s from {start:%Y-%m-%d %H:%M:%S.%f} UTC")

@@ -95,7 +95,8 @@ class Autonomy:
         self.breakaway = BreakAway(params.breakaway)
         self.start_m: np.ndarray | None = None  # S of the trajectory the posterior scores
         self.headed_for: tuple[int, str] | None = None  # (track, grasp) of the last cycle's offer taken
-        self._reach: dict[tuple[int, str], tuple[SeenObject, bool]] = {}  # (track, grasp) -> (object as checked, c_kin = 0)
+        # (track, grasp) -> (the object as checked, c_kin = 0)
+        self._reach: dict[tuple[int, str], tuple[SeenObject, bool]] = {}
         self.fixtures = fixtures_below(params.release_area_m)
         self._finger_points: dict[tuple[float, ...], np.ndarray] = {}  # by preshape, grasp frame
 
@@ -112,7 +113,8 @@ class Autonomy:
         if not goals:
             self.headed_for = None
             return self._unassisted(grasp_velocity, holding, hand_open, dt, inner_rad)
-        posterior = goal_posterior(self.start_m, hand_m, np.array([g.position_m for g in goals]), self.params.cost_per_m)
+        goals_m = np.array([g.position_m for g in goals])
+        posterior = goal_posterior(self.start_m, hand_m, goals_m, self.params.cost_per_m)
         chosen = goals[int(np.argmax(posterior))]
         ids, probabilities = [g.track_id for g in goals], posterior.tolist()
         offers = self._offers(chosen, hand_m, hand_xyzw, q)

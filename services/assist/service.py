@@ -14,8 +14,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ait import msgs
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
 from ait.robot.grip import holds
+from ait.robot.kinematics import grasp_pose
 from ait.runtime import Input, ParamError, Service, param
 from services.assist.arbitration import BreakAwayParams
 from services.assist.autonomy import Autonomy, AutonomyParams, Decision, SeenObject

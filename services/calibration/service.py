@@ -24,7 +24,8 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.bci.intention import ReachTask
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from ait.runtime import Input, ParamError, Service, param
 from services.assist.direct import Wrist, direct_target
 from services.calibration.trials import arrived, assisted, ideal_velocity, out_and_back

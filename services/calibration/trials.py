@@ -28,7 +28,8 @@ def shell_target(centre_m: np.ndarray, min_radius_m: float, max_radius_m: float,
                  rng: np.random.Generator) -> np.ndarray:
     """A point in a random direction from ``centre_m`` at a distance uniform in the radii."""
     direction = rng.standard_normal(3)
-    return np.asarray(centre_m, dtype=float) + rng.uniform(min_radius_m, max_radius_m) * direction / np.linalg.norm(direction)
+    distance_m = rng.uniform(min_radius_m, max_radius_m)
+    return np.asarray(centre_m, dtype=float) + distance_m * direction / np.linalg.norm(direction)
 
 
 def out_and_back(centre_m: np.ndarray, n_targets: int, min_radius_m: float, max_radius_m: float,

@@ -14,8 +14,9 @@ import pybullet
 
 from ait.model_library import ModelLibraryError, load_object, load_scene
 from ait.model_library import pybullet_builder as builder
-from ait.robot import PybulletRobot, load_description, load_robot
+from ait.robot.description import load_description
 from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
+from ait.robot.pybullet_robot import PybulletRobot, load_robot
 from services.emulator.hand import BarrettHand, Drive, FingerReading, JointDrive
 from services.emulator.safety import MotorOutput
 
@@ -182,7 +183,8 @@ class World:
             raise SceneError(f"unknown object type {type_name!r}: {exc}") from None
         self._check_pose(name, position)
         body = builder.spawn(self.client, model, position, orientation)
-        self._refuse_if_overlapping(name, body, on_refusal=lambda: pybullet.removeBody(body, physicsClientId=self.client))
+        self._refuse_if_overlapping(name, body,
+                                    on_refusal=lambda: pybullet.removeBody(body, physicsClientId=self.client))
         self._bodies[name] = _Body(type_name, body)
 
     def remove(self, name: str) -> None:

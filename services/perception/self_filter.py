@@ -54,7 +54,8 @@ class RobotFilter:
                     raise KeyError(f"no angle for joint {link.joint.name!r}; give every movable joint "
                                    f"(robot_joint_angles)")
                 turn = np.eye(4)
-                turn[:3, :3] = Rotation.from_rotvec(np.multiply(link.joint.axis, joint_rad[link.joint.name])).as_matrix()
+                rotvec = np.multiply(link.joint.axis, joint_rad[link.joint.name])
+                turn[:3, :3] = Rotation.from_rotvec(rotvec).as_matrix()
                 pose = pose @ turn
             poses[link.name] = pose
         return poses

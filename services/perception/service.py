@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ait import msgs
-from ait.robot import load_description
+from ait.robot.description import load_description
 from ait.runtime import Input, Periodic, Service, Trouble, param
 from services.perception.cloud import BadFrame, DepthFrame, decode_frame
 from services.perception.occlusion import seen_in

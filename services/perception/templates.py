@@ -28,7 +28,17 @@ import numpy as np
 from scipy import ndimage
 from scipy.spatial.transform import Rotation
 
-from ait.model_library import Box, Cylinder, ObjectModel, Shape, Sphere, all_shapes, load_object, object_types, rest_height
+from ait.model_library import (
+    Box,
+    Cylinder,
+    ObjectModel,
+    Shape,
+    Sphere,
+    all_shapes,
+    load_object,
+    object_types,
+    rest_height,
+)
 from ait.model_library.files import library_folder
 
 CACHE_ENV_VAR = "AIT_TEMPLATE_CACHE"

@@ -11,7 +11,7 @@ the elbow, and the hand's motion keeps priority.
 
 import numpy as np
 
-from ait.robot import point_jacobian
+from ait.robot.kinematics import point_jacobian
 
 ELBOW_FRAME = 3  # DH frame 3's origin, on the J4 axis: the elbow
 

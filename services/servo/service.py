@@ -11,7 +11,8 @@ arm follow, and stalled joints let go. The algorithms live in their own modules;
 import numpy as np
 
 from ait import msgs
-from ait.robot import flange_pose, frames_gravity_torques, grasp_pose, link_frames, load_description, point_jacobian
+from ait.robot.description import load_description
+from ait.robot.kinematics import flange_pose, frames_gravity_torques, grasp_pose, link_frames, point_jacobian
 from ait.runtime import Input, Periodic, Service
 from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
 from services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
@@ -155,7 +156,8 @@ class Servo(Service):
     def _twist(self, pose: np.ndarray, dt: float) -> np.ndarray:
         """The twist toward the goal, which moves with the target (see ``goal.follow``)."""
         translation, rotation = self.commands
-        self.goal_position, linear = follow(TRANSLATION, translation, self.goal_position, pose[:3, 3], self.gains[0], dt)
+        self.goal_position, linear = follow(TRANSLATION, translation, self.goal_position, pose[:3, 3], self.gains[0],
+                                            dt)
         self.goal_rotation, angular = follow(ROTATION, rotation, self.goal_rotation, pose[:3, :3], self.gains[1], dt)
         return np.concatenate([linear, angular])
 

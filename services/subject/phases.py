@@ -41,7 +41,8 @@ class Phase(Enum):
 class Task:
     action: Action
     object: str = ""  # the object's name in the scene
-    destination_m: np.ndarray = field(default_factory=lambda: np.zeros(3))  # REACH: the hand's goal; TRANSPORT: the object's
+    # REACH: the hand's goal; TRANSPORT: the object's
+    destination_m: np.ndarray = field(default_factory=lambda: np.zeros(3))
     lift_height_m: float = 0.0  # GRASP_LIFT: how far to raise the object
 
 

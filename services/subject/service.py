@@ -22,12 +22,23 @@ from ait import msgs
 from ait.bci.population import PROFILES, Population, session, threshold_crossings
 from ait.model_library import ModelLibraryError, load_object
 from ait.model_library.geometry import bounding_box
-from ait.robot import grasp_pose, jacobian, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose, jacobian
 from ait.runtime import Input, ParamError, Periodic, Service, param
 from services.subject.control import ControlLaw, MotorNoise, intended_velocity
 from services.subject.delay import DelayLine
-from services.subject.phases import Action, Phase, Plan, Seen, SeenObject, Task, first_state, goal_of, \
-    hand_aperture, next_state
+from services.subject.phases import (
+    Action,
+    Phase,
+    Plan,
+    Seen,
+    SeenObject,
+    Task,
+    first_state,
+    goal_of,
+    hand_aperture,
+    next_state,
+)
 from services.subject.sight import Stillness, misjudged
 
 PROFILE_BY_NAME = {profile.name: profile for profile in PROFILES}

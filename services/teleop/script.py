@@ -17,8 +17,8 @@ from pathlib import Path
 
 import yaml
 
-from services.teleop.mapping import Command
 from ait.validation import MAX_USER_SPEED_M_S
+from services.teleop.mapping import Command
 
 FIELDS = ("duration_s", "velocity_m_s", "grasp")
 MIN_DURATION_S = 1e-6  # the runtime's clock resolution

@@ -16,10 +16,10 @@ from dataclasses import dataclass
 
 from ait import msgs
 from ait.runtime import ParamError, Periodic, Service, param
+from ait.validation import MAX_USER_SPEED_M_S
 from services.teleop.devices import Gamepad, Keyboard
 from services.teleop.mapping import Command, GamepadLayout, command_from_gamepad, command_from_keys
 from services.teleop.script import load_script
-from ait.validation import MAX_USER_SPEED_M_S
 
 DEVICES = ("script", "keyboard", "gamepad")
 

@@ -91,8 +91,9 @@ def _box_and_blocks(layout: Layout, rng: np.random.Generator) -> TrialPlan:
     lower, upper = _footprint(scene.placement("partition"))
     destination = (float((lower[0] + upper[0]) / 2), float(lower[1] - layout.beyond_m),
                    float(upper[2] + layout.carry_height_m))
+    far_side = Region(top_z_m=float(upper[2]), far_y_m=float(lower[1]))
     plan = TrialPlan("box_and_blocks", (), msgs.task_t.ACTION_TRANSPORT, block.name, destination, "transfer",
-                     Region(top_z_m=float(upper[2]), far_y_m=float(lower[1])), rest_height(load_object(block.type_name)))
+                     far_side, rest_height(load_object(block.type_name)))
     return replace(plan, spawns=(near_side(plan, layout, rng),))
 
 

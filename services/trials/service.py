@@ -33,8 +33,15 @@ from ait.model_library import Placement, scene_names
 from ait.robot.grip import fingers_touching
 from ait.runtime import Input, ParamError, Periodic, Service, Trouble, param
 from services.trials.marks import HELP, LineReader, mark_from_line
-from services.trials.protocols import ARAT_OBJECTS, PROTOCOLS, Layout, TrialPlan, multi_object_blocks, \
-    near_side, plan_trial
+from services.trials.protocols import (
+    ARAT_OBJECTS,
+    PROTOCOLS,
+    Layout,
+    TrialPlan,
+    multi_object_blocks,
+    near_side,
+    plan_trial,
+)
 from services.trials.scoring import EVENT_NAMES, TERMINAL, Event, Rules, Scorer, Seen, TrialSummary, summarize
 
 E, C, T = msgs.trial_event_t, msgs.sim_control_t, msgs.task_t

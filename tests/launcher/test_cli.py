@@ -1,7 +1,6 @@
 """``ait rig up | check`` as a user runs them: a process that starts the rig and stops it on SIGTERM."""
 
 import os
-import signal
 import subprocess
 import sys
 from pathlib import Path

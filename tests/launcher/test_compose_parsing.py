@@ -160,7 +160,8 @@ def test_selecting_services(compose_file):
 
 def test_a_service_with_profiles_starts_with_one_of_them_or_when_named(compose_file):
     compose = load_compose(compose_file(
-        "services: {a: {command: [ait]}, t: {command: [ait], profiles: [teleop]}, s: {command: [ait], profiles: [sim]}}"))
+        "services: {a: {command: [ait]}, t: {command: [ait], profiles: [teleop]}, "
+        "s: {command: [ait], profiles: [sim]}}"))
     assert [s.name for s in compose.select()] == ["a"]
     assert [s.name for s in compose.select(profiles=("teleop",))] == ["a", "t"]
     assert [s.name for s in compose.select(profiles=("teleop", "sim"), excluded=("a",))] == ["t", "s"]

@@ -6,7 +6,7 @@ following the inner one at a third; the grasp frame 12 cm above the hand frame).
 import numpy as np
 import pytest
 
-from ait.robot import load_description
+from ait.robot.description import load_description
 from ait.robot.fingers import POINTS_PER_LINK, preshape_points
 
 DESCRIPTION = load_description()
@@ -49,6 +49,6 @@ def test_at_zero_spread_f1_and_f2_lie_side_by_side_opposite_the_thumb():
     np.testing.assert_allclose(finger(points, 1)[0], [-0.025, -0.05, -0.045], atol=1e-12)
     np.testing.assert_allclose(finger(points, 2)[0], [0.025, -0.05, -0.045], atol=1e-12)
     # flat: the inner link runs out along -y, the outer bent up by the pre-bend alone
-    np.testing.assert_allclose(finger(points, 2)[-1], [0.025, -0.12 - 0.05 * np.cos(PREBEND), -0.045 + 0.05 * np.sin(PREBEND)],
-                               atol=1e-12)
+    tip = [0.025, -0.12 - 0.05 * np.cos(PREBEND), -0.045 + 0.05 * np.sin(PREBEND)]
+    np.testing.assert_allclose(finger(points, 2)[-1], tip, atol=1e-12)
 

@@ -2,8 +2,9 @@
 
 import numpy as np
 
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
 from ait.robot.ik import solve_grasp_poses
+from ait.robot.kinematics import grasp_pose
 
 DESCRIPTION = load_description()
 LIMITS = DESCRIPTION.arm.position_limits_rad

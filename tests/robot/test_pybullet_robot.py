@@ -2,7 +2,6 @@
 
 import numpy as np
 import pybullet
-import pytest
 from scipy.spatial.transform import Rotation
 
 from ait.robot.kinematics import flange_pose, grasp_pose, gravity_torques

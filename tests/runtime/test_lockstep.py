@@ -24,7 +24,7 @@ def test_a_rate_that_is_not_a_whole_number_of_microseconds_is_refused():
     from ait.runtime import Periodic
 
     with pytest.raises(ValueError, match="not a whole number of microseconds"):
-        Periodic("bins", hz=33.0).period_us
+        Periodic("bins", hz=33.0).period_us  # noqa: B018 - the property raises
 
 
 @dataclass(frozen=True)

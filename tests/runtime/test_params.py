@@ -35,7 +35,8 @@ def test_an_int_is_taken_for_a_float_but_nothing_else_is_converted():
 
 
 def test_an_unknown_key_names_the_source_and_the_known_keys():
-    with pytest.raises(ParamError, match=r"rig.yaml: unknown parameter 'deadman_s' for ServoParams \(known: .*deadman_timeout_s"):
+    with pytest.raises(ParamError,
+                       match=r"rig.yaml: unknown parameter 'deadman_s' for ServoParams \(known: .*deadman_timeout_s"):
         build_params(ServoParams, {"deadman_s": 0.1}, source="rig.yaml")
     with pytest.raises(ParamError, match="--set 'joints': expected key=value"):
         build_params(ServoParams, {}, ["joints"])

@@ -82,7 +82,7 @@ def test_ait_grasps_the_roughly_pointed_at_cube_and_direct_control_does_not():
     lifted_dc = [lifted > 0.1 for lifted in dc]
     print(f"lifted under AIT {lifted_ait}, in direct control {lifted_dc}")
     assert sum(lifted_ait) >= 4 and sum(lifted_dc) <= 1
-    for (lifted, statuses), ok in zip(ait, lifted_ait):
+    for (_, statuses), ok in zip(ait, lifted_ait):
         if ok:  # the assistance did it: preshaped, took over near the grasp, squeezed
             states = {s.hand_assist for s in statuses}
             assert {msgs.assist_status_t.HAND_PRESHAPE, msgs.assist_status_t.HAND_SQUEEZE} <= states

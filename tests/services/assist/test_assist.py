@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.robot import grasp_pose
+from ait.robot.kinematics import grasp_pose
 from ait.runtime import Lockstep, ParamError
 from services.assist import Assist
 from services.assist.service import AssistParams

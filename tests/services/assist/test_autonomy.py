@@ -7,7 +7,8 @@ import pytest
 
 from ait import msgs, quaternions
 from ait.model_library import load_object
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from services.assist.autonomy import Autonomy, AutonomyParams, SeenObject
 
 DESCRIPTION = load_description()

@@ -7,8 +7,17 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ait.model_library.objects import load_object
-from services.assist.envelopes import (CostGains, Envelope, grasp_cost, in_envelope, progress, ranked,
-                                           rotation_cost, translation_cost, world_envelopes)
+from services.assist.envelopes import (
+    CostGains,
+    Envelope,
+    grasp_cost,
+    in_envelope,
+    progress,
+    ranked,
+    rotation_cost,
+    translation_cost,
+    world_envelopes,
+)
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 YAW_90 = np.array([0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5)])

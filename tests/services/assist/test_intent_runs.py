@@ -6,7 +6,7 @@ scored is the inference alone."""
 import numpy as np
 
 from ait.bci.intention import IntentionNoise
-from tests.services.assist.test_autonomy import autonomy, cube, hand_at, NEUTRAL
+from tests.services.assist.test_autonomy import NEUTRAL, autonomy, cube, hand_at
 
 DT = 0.03
 SPEED_M_S = 0.1

@@ -78,8 +78,9 @@ def test_the_same_seed_writes_the_same_decoder_bit_for_bit(short_run, tmp_path):
 def test_a_full_calibration_decodes_held_out_reaches(profile, tmp_path):
     """r of 0.3-0.85 per translation axis: the cursor model's step 2 gives 0.44-0.68 on these
     implants (simulate_calibration, seed 0); below 0.3 a subject could not reach the targets, above
-    0.85 the simulated subject would be cleaner than its noise model allows. Seed 0: subject_1 0.53/0.65/0.61 (step 1 0.29/0.39/0.50),
-    subject_2 0.57/0.65/0.68 (step 1 0.48/0.65/0.67); about 2 minutes each."""
+    0.85 the simulated subject would be cleaner than its noise model allows. Seed 0: subject_1
+    0.53/0.65/0.61 (step 1 0.29/0.39/0.50), subject_2 0.57/0.65/0.68 (step 1 0.48/0.65/0.67); about 2
+    minutes each."""
     result = calibrate_on_rig(profile, 0, tmp_path / "step1.npz", Session())
     OleDecoder.load(tmp_path / "step1.npz", profile.n_channels)
     step1, step2 = result.step1, result.step2

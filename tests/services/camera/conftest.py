@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.model_library import Placement, load_scene
-from ait.robot import load_description
+from ait.robot.description import load_description
 from ait.runtime import Lockstep
 from services.camera import Camera
 from services.emulator import Emulator

@@ -7,14 +7,15 @@ import numpy as np
 import pytest
 
 from ait.model_library import IDENTITY, Placement
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from ait.runtime import Lockstep
 from ait.runtime.host import ServiceHost
+from ait.validation import validate
 from services.camera import Camera
 from services.camera.noise import DepthNoise
 from services.camera.service import CameraParams
 from services.emulator.service import EmulatorParams
-from ait.validation import validate
 from tests.services.camera.conftest import CameraRig, sim_truth, wam_state
 
 EMPTY = EmulatorParams(scene="empty", start_pose="neutral")

@@ -8,8 +8,13 @@ import pybullet
 import pytest
 from pybullet_utils.bullet_client import BulletClient
 
-from services.camera.optics import (Intrinsics, camera2world_from_look_at, depth_from_buffer,
-                                        opengl_projection_matrix, opengl_view_matrix)
+from services.camera.optics import (
+    Intrinsics,
+    camera2world_from_look_at,
+    depth_from_buffer,
+    opengl_projection_matrix,
+    opengl_view_matrix,
+)
 
 NEAR, FAR = 0.1, 5.0
 RADIUS = 0.01

@@ -8,9 +8,9 @@ from ait import msgs
 from ait.bci.decoder import DecoderFileError
 from ait.bci.population import SUBJECT_2
 from ait.runtime import Lockstep, ParamError
+from ait.validation import validate
 from services.decoder import Decoder
 from services.decoder.service import DecoderParams, command
-from ait.validation import validate
 from tests.services.decoder.bins import PROFILE, collect, metrics, publish_bins
 
 SETTLE_BINS = 20  # 0.6 s: the 450 ms smoothing window has filled

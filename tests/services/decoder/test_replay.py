@@ -10,12 +10,11 @@ from pathlib import Path
 import lcm
 import pytest
 
-from ait import msgs
 from ait.runtime import Lockstep
-from services.decoder import Decoder
-from services.decoder.service import DecoderParams
 from ait.tools.lcm_install import native_binary
 from ait.tools.replay import replay
+from services.decoder import Decoder
+from services.decoder.service import DecoderParams
 from tests.fixtures.bus import Heartbeats, ait_command, private_url, start_service, stop
 from tests.services.decoder.bins import BIN_US, PROFILE, neural_bins, publish_bins, session_counts
 

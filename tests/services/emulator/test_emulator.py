@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from ait.runtime import Lockstep
 from services.emulator import Emulator
 from services.emulator.safety import ACTIVE, FAULT_TIMEOUT, FAULT_VELOCITY, IDLE

@@ -7,7 +7,8 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.model_library import load_object
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from services.assist.hand_assist import HandAssist, preset_of
 from services.emulator.service import EmulatorParams
 from services.servo.hand import hand_motors

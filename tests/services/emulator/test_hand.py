@@ -1,7 +1,15 @@
 import pytest
 
-from services.emulator.hand import (MODE_IDLE, MODE_POSITION, MODE_VELOCITY, BarrettHand, Drive, FingerReading,
-                                        HandParams, JointDrive)
+from services.emulator.hand import (
+    MODE_IDLE,
+    MODE_POSITION,
+    MODE_VELOCITY,
+    BarrettHand,
+    Drive,
+    FingerReading,
+    HandParams,
+    JointDrive,
+)
 
 P = HandParams()
 FREE = FingerReading(inner_rad=1.0, outer_rad=1.0 / 3.0, inner_load_nm=0.05)

@@ -1,8 +1,7 @@
 import numpy as np
 import pytest
 
-from services.emulator.safety import (ACTIVE, FAULT_TIMEOUT, FAULT_TORQUE, FAULT_VELOCITY, IDLE, Safety,
-                                          SafetyLimits)
+from services.emulator.safety import ACTIVE, FAULT_TIMEOUT, FAULT_TORQUE, FAULT_VELOCITY, IDLE, Safety, SafetyLimits
 
 LIMITS = SafetyLimits(velocity_rad_s=np.array([0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5]),
                       torque_nm=np.array([25.0, 20, 15, 15, 5, 5, 5]), torque_fault_factor=3.0,

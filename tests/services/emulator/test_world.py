@@ -4,7 +4,8 @@ import numpy as np
 import pybullet
 import pytest
 
-from ait.robot import load_description, load_robot
+from ait.robot.description import load_description
+from ait.robot.pybullet_robot import load_robot
 from services.emulator.world import World
 
 DESCRIPTION = load_description()

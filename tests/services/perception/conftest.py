@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ait.model_library import IDENTITY, load_scene
-from ait.robot import load_description
+from ait.robot.description import load_description
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
 from services.camera.noise import DepthNoise, noisy_depth
 from services.camera.optics import Intrinsics, camera2world_from_look_at
@@ -25,7 +25,8 @@ def cube(name: str, x: float, y: float) -> ObjectPose:
 
 def arat_scene() -> list[ObjectPose]:
     """The ARAT 7.5 cm cube scene: the table, the release platform and the cube."""
-    return [ObjectPose(p.name, p.type_name, p.position_m, p.orientation) for p in load_scene("arat_cube_75mm").instances]
+    scene = load_scene("arat_cube_75mm")
+    return [ObjectPose(p.name, p.type_name, p.position_m, p.orientation) for p in scene.instances]
 
 
 def joint_angles(arm_rad=NEUTRAL_RAD, hand: HandAngles = OPEN_HAND) -> dict[str, float]:

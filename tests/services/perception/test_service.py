@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.robot import load_description
+from ait.robot.description import load_description
 from ait.runtime import Lockstep
 from services.camera import Camera
 from services.emulator import Emulator

@@ -8,7 +8,14 @@ import pytest
 
 from ait.model_library import load_object
 from services.perception.templates import (
-    TemplateParams, build_templates, cache_path, load_templates, recognisable_types, surface_points, yaw_steps)
+    TemplateParams,
+    build_templates,
+    cache_path,
+    load_templates,
+    recognisable_types,
+    surface_points,
+    yaw_steps,
+)
 from tests.fixtures.model_library import LibraryCopy
 
 CUBES = TemplateParams(types=("cube_50mm", "ball_75mm"))
@@ -59,7 +66,8 @@ def test_height_maps_of_a_cube_and_a_ball():
     assert (templates.upper_lo_m[cube, edge, c], templates.upper_hi_m[cube, edge, c]) == pytest.approx((0, 0.05))
     assert templates.upper_hi_m[cube, c + 7, c] == 0 and np.isinf(templates.lower_lo_m[cube, c + 7, c])
     # the ball over the cell 3 cells (1.5 cm) out: sqrt(0.0375^2 - r^2) above and below its centre
-    rim = [0.0375 + sign * math.sqrt(0.0375 ** 2 - r ** 2) for sign, r in ((1, 0.02), (1, 0.01), (-1, 0.01), (-1, 0.02))]
+    rim = [0.0375 + sign * math.sqrt(0.0375 ** 2 - r ** 2)
+           for sign, r in ((1, 0.02), (1, 0.01), (-1, 0.01), (-1, 0.02))]
     lows_highs = (templates.upper_lo_m[ball, c + 3, c], templates.upper_hi_m[ball, c + 3, c],
                   templates.lower_lo_m[ball, c + 3, c], templates.lower_hi_m[ball, c + 3, c])
     assert lows_highs == pytest.approx(rim, abs=0.002)

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.robot import elbow_position, grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import elbow_position, grasp_pose
 from ait.runtime import Lockstep
 from services.emulator import Emulator
 from services.emulator.service import EmulatorParams

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.robot import elbow_position, link_frames, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import elbow_position, link_frames
 from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
 from services.servo.hand import IDLE, POSITION, VELOCITY, hand_motors
 from services.servo.joint_control import JointLoop, StallDetector

@@ -2,8 +2,13 @@
 
 import numpy as np
 
-from services.servo.limits import (braking_speed, clip_to_box, clip_to_joint_range, limit_acceleration,
-                                       scale_to_speed_limits)
+from services.servo.limits import (
+    braking_speed,
+    clip_to_box,
+    clip_to_joint_range,
+    limit_acceleration,
+    scale_to_speed_limits,
+)
 
 LOWER, UPPER = np.array([0.0, 0.0, 0.0]), np.array([1.0, 1.0, 1.0])
 

@@ -8,7 +8,7 @@ from ait import msgs
 from services.emulator.safety import ACTIVE
 from services.servo.params import ServoParams
 from services.servo.task_space import rotation_error
-from tests.services.servo.conftest import DESCRIPTION, Target, elbow_height, grasp, joints, target
+from tests.services.servo.conftest import DESCRIPTION, Target, elbow_height, grasp, target
 
 PARAMS = ServoParams()
 BOX = np.array(PARAMS.workspace_lower_m), np.array(PARAMS.workspace_upper_m)

@@ -5,7 +5,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ait import msgs
-from ait.robot import jacobian, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import jacobian
 from services.servo.goal import HOLD, POSE, ROTATION, TRANSLATION, VELOCITY, AxisCommand, Gains, follow
 from services.servo.task_space import clip_norm, joint_velocities, rotated, rotation_error, rotation_vector, solve
 

@@ -8,7 +8,7 @@ import pytest
 from ait import msgs
 from ait.bci.calibration import simulate_calibration
 from ait.bci.population import SUBJECT_1
-from ait.robot import load_description
+from ait.robot.description import load_description
 from ait.runtime import Periodic, Service
 
 CALIBRATION_SEED = 3  # the session both the decoder and the subject are on

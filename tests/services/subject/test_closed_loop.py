@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from ait.robot import grasp_pose, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose
 from services.assist import Assist
 from services.assist.service import AssistParams
 from services.decoder import Decoder

@@ -1,8 +1,19 @@
 import numpy as np
 import pytest
 
-from services.subject.phases import Action, Phase, Plan, Seen, SeenObject, State, Task, first_state, goal_of, \
-    hand_aperture, next_state
+from services.subject.phases import (
+    Action,
+    Phase,
+    Plan,
+    Seen,
+    SeenObject,
+    State,
+    Task,
+    first_state,
+    goal_of,
+    hand_aperture,
+    next_state,
+)
 from services.subject.sight import Stillness
 
 PLAN = Plan(rest_m=(0.5, 0.0, 0.4))

@@ -5,7 +5,8 @@ import pytest
 
 from ait import msgs
 from ait.bci.population import SUBJECT_1, SUBJECT_2, rates_hz
-from ait.robot import grasp_pose, jacobian, load_description
+from ait.robot.description import load_description
+from ait.robot.kinematics import grasp_pose, jacobian
 from ait.runtime import Lockstep, ParamError
 from services.decoder import Decoder
 from services.decoder.service import DecoderParams

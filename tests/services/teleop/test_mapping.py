@@ -55,9 +55,9 @@ def test_the_deadband_removes_rest_noise_and_still_reaches_full_scale(value, exp
     assert deadband(value, 0.1) == pytest.approx(expected)
 
 
-def gamepad(axes: dict[int, float] = {}, pressed: tuple[int, ...] = (), deadzone=0.1) -> Command:
+def gamepad(axes: dict[int, float] | None = None, pressed: tuple[int, ...] = (), deadzone=0.1) -> Command:
     state = [0.0] * 6
-    for index, value in axes.items():
+    for index, value in (axes or {}).items():
         state[index] = value
     buttons = tuple(i in pressed for i in range(11))
     return command_from_gamepad(state, buttons, XBOX, deadzone, SPEED, grasp_speed=1.0)

@@ -5,6 +5,7 @@ import pytest
 
 from ait import msgs
 from ait.runtime import Lockstep
+from ait.study.protocols import PROTOCOLS, release_area_m
 from services.assist import Assist
 from services.assist.service import AssistParams
 from services.decoder import Decoder
@@ -17,7 +18,6 @@ from services.subject import Subject
 from services.subject.service import SubjectParams
 from services.trials import Trials
 from services.trials.service import TrialsParams
-from ait.study.protocols import PROTOCOLS, release_area_m
 from tests.services.subject.conftest import CALIBRATION_SEED, decoder_path  # noqa: F401 - the fixture
 
 E = msgs.trial_event_t

@@ -135,14 +135,16 @@ def test_box_and_blocks_counts_a_block_carried_over_the_partition_and_wants_it_p
                 time_limit_s=20.0)
     near, high = np.array([0.5, 0.0, BLOCK_HALF_M]), np.array([0.5, -0.1, 0.25])
     beyond = np.array([0.5, -0.35, 0.25])
-    run = (Run(bnb).hold(1.0, carried(near, high, 0.8), name="block").hold(1.0, carried(high, beyond, 0.8), name="block")
+    run = (Run(bnb).hold(1.0, carried(near, high, 0.8), name="block")
+           .hold(1.0, carried(high, beyond, 0.8), name="block")
            .hold(0.3, falling(beyond - [0, 0, 0.1]), name="block")
            .hold(0.2, on_table(beyond * [1, 1, 0] + [0, 0, BLOCK_HALF_M]), name="block"))
     assert run.kinds() == [E.EVENT_GRASP, E.EVENT_LIFT, E.EVENT_RELEASE, E.EVENT_TRANSFER]
     assert run.scorer.wants_reset and run.scorer.transfers == 1
     run.scorer.placed()
     low_beyond = np.array([0.5, -0.3, 0.06])  # round the partition's end, below its top: no transfer
-    run.hold(1.0, carried(near, low_beyond, 0.8), name="block").hold(0.2, on_table(low_beyond * [1, 1, 0]), name="block")
+    run.hold(1.0, carried(near, low_beyond, 0.8), name="block")
+    run.hold(0.2, on_table(low_beyond * [1, 1, 0]), name="block")
     assert run.kinds()[-1] == E.EVENT_DROP and run.scorer.transfers == 1 and run.scorer.wants_reset
     run.scorer.placed()
     run.hold(20.0, on_table(near), name="block")
