@@ -17,7 +17,7 @@ SUBCOMMANDS = (
     "ait.tools.replay",     # ait replay
     "ait.tools.spy",        # ait spy
     "ait.tools.msggen",     # ait msgs
-    "ait.tools.calibrate",  # ait calibrate
+    "ait.calibration.cli",  # ait calibrate
     "ait.study.cli",        # ait study
 )
 

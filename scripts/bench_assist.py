@@ -20,7 +20,7 @@ from ait import msgs
 from ait.model_library.objects import load_object
 from ait.runtime import Lockstep
 from services.assist import Assist
-from services.assist.service import AssistParams
+from services.assist.params import AssistParams
 
 N_OBJECTS = 10
 OBJECT_TYPE = "soda_can"  # 8 grasps: from every 45 degrees round it

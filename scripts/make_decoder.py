@@ -20,8 +20,8 @@ import yaml
 
 from ait.bci.calibration import simulate_calibration
 from ait.bci.population import PROFILES
-from ait.tools.calibrate import report_path
-from services.calibration.rig import summary
+from ait.calibration.cli import report_path
+from ait.calibration.session import summary
 
 
 def main() -> None:

@@ -12,15 +12,16 @@ from scipy.spatial.transform import Rotation
 
 from ait.robot.description import RobotDescription
 from ait.robot.kinematics import flange_pose, grasp_pose, link_frames
+from ait.runtime.params import param
 
 
 @dataclass(frozen=True)
 class IkParams:
-    iterations: int = 60
-    damping: float = 1e-3  # lambda of the least squares, m^2
-    position_tolerance_m: float = 2e-3
-    rotation_tolerance_rad: float = 0.02
-    max_step_rad: float = 0.3  # per iteration and joint: the linearisation holds
+    iterations: int = param(60, "damped least-squares steps per goal at the most")
+    damping: float = param(1e-3, "lambda of the least squares, m^2")
+    position_tolerance_m: float = param(2e-3, "a goal is reached within this distance")
+    rotation_tolerance_rad: float = param(0.02, "and within this angle")
+    max_step_rad: float = param(0.3, "per step and joint at the most, for the linearisation to hold")
 
 
 def solve_grasp_poses(desc: RobotDescription, goals: np.ndarray, seed_rad: np.ndarray, lower_rad: np.ndarray,

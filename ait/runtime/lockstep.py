@@ -68,6 +68,13 @@ class Lockstep:
         self._hosts.append(host)
         return host.service
 
+    def service(self, name: str) -> Service:
+        """The hosted service called ``name``, for tests and tools that look inside."""
+        for host in self._hosts:
+            if host.name == name:
+                return host.service
+        raise KeyError(f"no service {name!r} in this rig; it has {', '.join(h.name for h in self._hosts)}")
+
     def publish(self, channel: str, msg_or_bytes) -> None:
         """Puts a message on the bus as an outside publisher would; delivered before time moves."""
         data = msg_or_bytes if isinstance(msg_or_bytes, bytes) else msg_or_bytes.encode()

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ait.runtime.host import ServiceHost, Timer
+from ait.runtime.lockstep import service_rng
 from ait.runtime.service import Service
 from ait.runtime.transport import open_lcm
 
@@ -43,9 +44,11 @@ class _Due:
 
 def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
                  seed: int | None = None) -> int:
-    """Runs the service until SIGINT or SIGTERM; returns the process exit code."""
+    """Runs the service until SIGINT or SIGTERM; returns the process exit code. With a ``seed``, the
+    service draws the same stream as in a lockstep rig of that seed."""
     lc = open_lcm(url)
-    host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=np.random.default_rng(seed),
+    rng = np.random.default_rng() if seed is None else service_rng(seed, service_cls.name)
+    host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=rng,
                        pid=os.getpid(), measure_wall_time=True)
     for sub in host.subscriptions:
         lc.subscribe(sub.channel, lambda channel, data: host.deliver(channel, data, wall_utime())

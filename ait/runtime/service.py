@@ -22,7 +22,7 @@ handlers see them, and passes time in. Services reach the outside only through `
 """
 
 import logging
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import ClassVar, Protocol
 
 import numpy as np
@@ -42,7 +42,7 @@ class Input:
 @dataclass(frozen=True)
 class Periodic:
     """A periodic task: the method named ``method`` runs at ``hz`` on absolute deadlines; ``hz`` is
-    a rate, or the name of the parameter that gives it."""
+    a rate, or the name of the parameter (or property of the parameters) that gives it."""
 
     method: str
     hz: float | str
@@ -116,9 +116,9 @@ class Service:
             _channel(cls, name)
         for task in cls.periodic:
             _method(cls, task.method)
-            if isinstance(task.hz, str) and task.hz not in {f.name for f in fields(cls.Params)}:
+            if isinstance(task.hz, str) and not hasattr(cls.Params, task.hz):
                 raise ValueError(f"{cls.__qualname__}: task {task.method} takes its rate from {task.hz!r}, "
-                                 f"which is not one of its parameters")
+                                 f"which its parameters do not have")
             task.at_rate_of(cls.Params()).period_us  # noqa: B018 - raises on a rate not a whole number of us
         if not getattr(cls, "name", ""):
             raise ValueError(f"{cls.__qualname__} declares no name")

@@ -28,7 +28,7 @@ from ait.study.protocols import PROTOCOLS, release_area_m
 from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
 from ait.study.records import trial_record
 from services import load
-from services.assist.service import AssistParams
+from services.assist.params import AssistParams
 from services.decoder.service import DecoderParams
 from services.emulator.service import EmulatorParams
 from services.servo.params import ServoParams

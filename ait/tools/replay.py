@@ -15,8 +15,9 @@ from pathlib import Path
 
 import lcm
 
-from ait.runtime.cli import _add_param_args, _configured, _overrides_for
-from ait.runtime.lockstep import Lockstep
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
+from ait.runtime.cli import add_rig_args, rig_config
 from ait.runtime.params import ParamError
 
 
@@ -38,23 +39,23 @@ class Comparison:
         return self.recorded == self.replayed == self.identical
 
 
-def replay(log_path: Path, configured: list[tuple[type, object]], channels: list[str] | None = None,
-           seed: int = 0, record: Path | None = None) -> tuple[int, list[Comparison]]:
-    """Feeds the log to the services; returns the number of events fed and a comparison per output."""
+def replay(log_path: Path, config: RigConfig, channels: list[str] | None = None,
+           record: Path | None = None) -> tuple[int, list[Comparison]]:
+    """Feeds the log to the config's services; returns the number of events fed and a comparison per
+    output."""
     log = lcm.EventLog(str(log_path), "r")
     try:
         events = list(log)
     finally:
         log.close()
-    outputs = list(dict.fromkeys(channel for cls, _ in configured for channel in cls.outputs))
-    fed = set(channels or {i.channel for cls, _ in configured for i in cls.inputs} - set(outputs))
+    classes = config.classes
+    outputs = list(dict.fromkeys(channel for cls in classes for channel in cls.outputs))
+    fed = set(channels or {i.channel for cls in classes for i in cls.inputs} - set(outputs))
     fed_events = [event for event in events if event.channel in fed]
     if not fed_events:
         raise ReplayError(f"{log_path}: no events on {', '.join(sorted(fed)) or 'no channel'}: nothing to feed")
     replayed: dict[str, list[bytes]] = {channel: [] for channel in outputs}
-    with Lockstep(seed=seed, start_utime=fed_events[0].timestamp, record=record) as sim:
-        for service_cls, params in configured:
-            sim.add(service_cls, params)
+    with compose(config, start_utime=fed_events[0].timestamp, record=record) as sim:
         for channel in outputs:
             sim.tap(re.escape(channel), lambda channel, data, now: replayed[channel].append(data))
         sim.start()
@@ -70,13 +71,12 @@ def replay(log_path: Path, configured: list[tuple[type, object]], channels: list
 
 def run(args) -> int:
     try:
-        configured = [_configured(name, args.config, _overrides_for(name, args.overrides))
-                      for name in args.services]
-        fed, comparisons = replay(args.log, configured, args.channels, args.seed, args.record)
-    except (ParamError, KeyError, ReplayError, OSError) as exc:
+        config = rig_config(args)
+        fed, comparisons = replay(args.log, config, args.channels, args.record)
+    except (ParamError, ReplayError, OSError) as exc:
         print(f"ait replay: {exc}", file=sys.stderr)
         return 2
-    print(f"fed {fed} events of {args.log} to {', '.join(args.services)}"
+    print(f"fed {fed} events of {args.log} to {', '.join(config.names)}"
           + (f"; their output in {args.record}" if args.record else ""))
     for c in comparisons:
         print(f"{c.channel}: {c.recorded} in the log, {c.replayed} replayed, {c.identical} identical")
@@ -87,11 +87,12 @@ def add_parser(subparsers) -> None:
     parser = subparsers.add_parser("replay", help="feed a recorded .lcmlog to services in lockstep and "
                                                   "compare their output with the log's")
     parser.add_argument("log", type=Path, help="log written by lcm-logger (ait record) or ait lockstep --record")
-    parser.add_argument("services", nargs="+", help="registered names or module:Class paths")
-    _add_param_args(parser)
+    parser.add_argument("services", nargs="*", help="registered names or module:Class paths (default: the "
+                                                    "config's services)")
+    add_rig_args(parser)
     parser.add_argument("--channel", dest="channels", action="append", metavar="CHANNEL",
                         help="feed this channel (repeatable; default: what the services read and do not write)")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, help="the rig's seed (default: the config's, else 0)")
     parser.add_argument("--record", type=Path, help="write every message of the replay to this .lcmlog")
     parser.add_argument("--check", action="store_true",
                         help="exit 1 unless every output is the log's, byte for byte")

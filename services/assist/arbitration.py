@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ait.runtime.params import param
+
 
 def alpha_offset(alpha_min: float) -> float:
     return math.log((1.0 - alpha_min) / alpha_min)
@@ -50,12 +52,12 @@ def blend(automated_m: np.ndarray, automated_xyzw: np.ndarray, user_m: np.ndarra
 
 @dataclass(frozen=True)
 class BreakAwayParams:
-    oppose_m_s: float = 0.08  # the user's velocity against the assistance's direction, this fast, disagrees
-    agree_cos: float = 0.5  # the user's velocity this close to the assistance's direction agrees again
-    min_speed_m_s: float = 0.02  # slower commands agree with nothing
-    time_constant_s: float = 0.3  # the user's velocity is low-passed: the decoder's noise is no intent
-    hold_s: float = 0.5  # disagreement this long breaks away
-    rejoin_s: float = 1.0  # agreement this long gives control back
+    oppose_m_s: float = param(0.08, "the user's velocity this fast against the assistance's direction disagrees")
+    agree_cos: float = param(0.5, "the user's velocity this close (cosine) to the assistance's direction agrees again")
+    min_speed_m_s: float = param(0.02, "slower commands agree with nothing")
+    time_constant_s: float = param(0.3, "the user's velocity is low-passed: the decoder's noise is no intent")
+    hold_s: float = param(0.5, "s of disagreement that give the user control")
+    rejoin_s: float = param(1.0, "s of agreement that give it back")
 
 
 class BreakAway:

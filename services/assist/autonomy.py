@@ -22,12 +22,13 @@ from ait.model_library.fields import ModelLibraryError
 from ait.model_library.objects import Grasp, load_object
 from ait.robot.description import RobotDescription
 from ait.robot.fingers import preshape_points
-from ait.robot.ik import IkParams, solve_grasp_poses
-from services.assist.arbitration import BreakAway, BreakAwayParams, arbitration_alpha, blend
+from ait.robot.ik import solve_grasp_poses
+from services.assist.arbitration import BreakAway, arbitration_alpha, blend
 from services.assist.clearance import fingers_clear, fixtures_below
-from services.assist.envelopes import CostGains, Envelope, in_envelope, progress, ranked, world_envelopes
-from services.assist.hand_assist import HandAction, HandAssist, HandAssistParams, preset_of
+from services.assist.envelopes import Envelope, in_envelope, progress, ranked, world_envelopes
+from services.assist.hand_assist import HandAction, HandAssist, preset_of
 from services.assist.intent import goal_posterior
+from services.assist.params import AssistParams
 
 
 @dataclass(frozen=True)
@@ -38,32 +39,6 @@ class SeenObject:
     type: str
     position_m: np.ndarray
     orientation_xyzw: np.ndarray
-
-
-@dataclass(frozen=True)
-class AutonomyParams:
-    cost_per_m: float = 10.0  # beta of the Euclidean trajectory cost
-    gains: CostGains = CostGains()
-    cost_threshold: float = 2.0  # grasps costlier than this are not offered
-    slope: float = 6.0  # a of the arbitration sigmoid: alpha 0.5 at t = 0.23, 0.83 at t = 0.5
-    alpha_min: float = 0.2  # the user's least share of control
-    user_lookahead_s: float = 0.25  # U = E + v_u x this: the inverse of the servo's pose gain
-    # an object moved this far has its grasps' reach checked again: beyond the scatter of its reported
-    # position (a 5 mm noise per axis puts two reports of a still object 1.2 cm apart), so the batched
-    # IK runs when the object moves, not at every report
-    replan_m: float = 0.03
-    # or turned this far (rad): a tumbling cube's reported yaw can end a quarter turn away, and with
-    # it the grasps' names and the side each one's fingers reach to (std of the reported yaw: 0.05)
-    replan_rad: float = 0.2
-    ik: IkParams = IkParams()
-    breakaway: BreakAwayParams = BreakAwayParams()
-    hand: HandAssistParams = HandAssistParams()
-    # (lower, upper) corners of the world box above a release area: there a plain open signal
-    # holds the hand still and lets the held object go; None: no release area. Its floor is the top
-    # of a fixture (the platform) that a grasp's preshaped fingers must clear.
-    release_area_m: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
-    # from a preshaped finger's centre line to a fixture, at least: half a finger's width and 1 cm
-    finger_clearance_m: float = 0.02
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +60,7 @@ class Decision:
 
 
 class Autonomy:
-    def __init__(self, params: AutonomyParams, description: RobotDescription, wrist_xyzw: np.ndarray,
+    def __init__(self, params: AssistParams, description: RobotDescription, wrist_xyzw: np.ndarray,
                  joint_lower_rad: np.ndarray, joint_upper_rad: np.ndarray):
         self.params = params
         self.description = description
@@ -125,7 +100,7 @@ class Autonomy:
         envelope, grasp = self._kept(chosen.track_id, offers)
         t = min(max(progress(envelope, hand_m), 0.0), 1.0)
         broken = self._broken_away(velocity_m_s, envelope.grasp_m - hand_m, hand_m, dt)
-        alpha = 1.0 if broken else arbitration_alpha(1.0 - t, self.params.slope, self.params.alpha_min)
+        alpha = 1.0 if broken else arbitration_alpha(1.0 - t, self.params.arbitration_slope, self.params.alpha_min)
         user_m = hand_m + np.asarray(velocity_m_s) * self.params.user_lookahead_s
         position, orientation = blend(envelope.grasp_m, envelope.orientation_xyzw, user_m, self.wrist_xyzw, alpha)
         inside = in_envelope(envelope, hand_m)
@@ -169,7 +144,7 @@ class Autonomy:
         feasible = self._feasible(chosen, grasps, envelopes, q)
         by_name = dict(zip((g.name for g in grasps), grasps))
         return [(e, by_name[e.name]) for _, e in ranked(envelopes, hand_m, hand_xyzw, feasible,
-                                                        self.params.cost_threshold, self.params.gains)]
+                                                        self.params.grasp_cost_threshold, self.params.costs)]
 
     def _feasible(self, chosen: SeenObject, grasps: tuple[Grasp, ...], envelopes: list[Envelope],
                   q: np.ndarray) -> list[bool]:

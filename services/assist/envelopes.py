@@ -25,6 +25,7 @@ import numpy as np
 
 from ait import quaternions
 from ait.model_library.objects import Grasp
+from ait.runtime.params import param
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,8 +42,8 @@ class Envelope:
 
 @dataclass(frozen=True)
 class CostGains:
-    k_t: float = 1.0
-    k_r: float = 1.0
+    k_t: float = param(1.0, "weight of the translation cost c_tran = t")
+    k_r: float = param(1.0, "weight of the orientation similarity c_rot")
 
 
 def world_envelopes(grasps: Sequence[Grasp], position_m, orientation_xyzw) -> list[Envelope]:

@@ -11,20 +11,24 @@ from dataclasses import dataclass
 
 from ait import msgs
 from ait.model_library.objects import Grasp
+from ait.runtime.params import param
 
 Status, Target = msgs.assist_status_t, msgs.servo_target_t
 
 
 @dataclass(frozen=True)
 class HandAssistParams:
-    close_threshold: float = 0.2  # a grasp velocity above this is a close signal
-    close_distance_m: float = 0.02  # and is let through once the hand is this close to the grasp pose
-    # (or to within the grasp's own tolerance, if less)
-    release_threshold: float = 0.4  # the filtered open signal (-grasp velocity) that releases
-    release_time_constant_s: float = 0.3
-    default_squeeze: float = 0.5  # for an object closed on outside any envelope
-    # a pinch's squeeze holds F1 and F2 at their mean angle at the grip plus this (rad); see update
-    pinch_hold_rad: float = 0.05
+    close_threshold: float = param(0.2, "a grasp velocity above this is a close signal")
+    close_distance_m: float = param(0.02, "the user's close is let through once the hand is this close to the grasp "
+                                          "(or within the grasp's own tolerance, if less)")
+    release_threshold: float = param(0.4, "the low-passed open signal (-grasp velocity) that releases a held object")
+    release_time_constant_s: float = param(0.3, "time constant of the release signal's low-pass")
+    default_squeeze: float = param(0.5, "squeeze of an object closed on outside any envelope")
+    pinch_hold_rad: float = param(0.05, "a pinch holds F1 and F2 this far past their mean angle at the grip")
+    contact_n: float = param(1.0, "a finger touches the object when its pad presses this hard")
+    grip_fingers: int = param(2, "the hand holds an object when this many fingers touch it")
+    stall_rad_s: float = param(0.3, "rad/s, a touching finger grips once its inner link closes slower than this")
+    open_rad: float = param(0.3, "after a release the hand is open when every inner link is below this")
 
 
 ALL_FINGERS_MOVE = (False, False, False)

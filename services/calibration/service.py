@@ -13,8 +13,8 @@ with the ideal velocity at that moment, the only label a real rig has. Modes:
 - ``held_out`` (scoring): the trials of ``assist``, but the arm moves itself as in ``watch`` while
   the subject, told REACH, intends the motion; both steps' decoders are scored on these counts.
 
-Calibration only: the rig's assistance is the assist service. It records in memory for the run
-that hosts it (:mod:`.rig`), so it is not registered for ``ait run``.
+Calibration only: the rig's assistance is the assist service. It records in memory for the lockstep
+run that hosts it (:mod:`ait.calibration.session`), so no compose service runs it in real time.
 """
 
 from dataclasses import dataclass
@@ -24,10 +24,10 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.bci.intention import ReachTask
+from ait.direct_control import Wrist, direct_target
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
 from ait.runtime import Input, ParamError, Service, param
-from services.assist.direct import Wrist, direct_target
 from services.calibration.trials import arrived, assisted, ideal_velocity, out_and_back
 
 MODES = ("watch", "assist", "held_out")
@@ -53,14 +53,14 @@ class CalibrationParams:
 
     def __post_init__(self):
         if self.mode not in MODES:
-            raise ParamError(f"calibration: mode {self.mode!r} is not one of {', '.join(MODES)}")
+            raise ParamError(f"{self.mode!r} is not one of {', '.join(MODES)}", "mode")
         if not 0.0 <= self.attenuation <= 1.0:
-            raise ParamError(f"calibration: attenuation must be within 0..1, not {self.attenuation}")
+            raise ParamError(f"must be within 0..1, not {self.attenuation}", "attenuation")
         if not 0.0 < self.min_radius_m <= self.max_radius_m:
-            raise ParamError(f"calibration: radii must satisfy 0 < min_radius_m <= max_radius_m, "
-                             f"not {self.min_radius_m}, {self.max_radius_m}")
+            raise ParamError(f"must satisfy 0 < min_radius_m <= max_radius_m, not {self.min_radius_m}, "
+                             f"{self.max_radius_m}", "min_radius_m")
         if self.n_targets < 1:
-            raise ParamError(f"calibration: n_targets must be at least 1, not {self.n_targets}")
+            raise ParamError(f"must be at least 1, not {self.n_targets}", "n_targets")
 
 
 class Calibration(Service):
@@ -82,7 +82,7 @@ class Calibration(Service):
         self.description = load_description()
         poses = self.description.arm.poses_rad
         if p.centre_pose not in poses:
-            raise ParamError(f"calibration: centre_pose {p.centre_pose!r} is not one of {', '.join(poses)}")
+            raise ParamError(f"{p.centre_pose!r} is not one of {', '.join(poses)}", "calibration.centre_pose")
         centre = grasp_pose(self.description, poses[p.centre_pose])
         self.wrist = Wrist(tuple(float(v) for v in Rotation.from_matrix(centre[:3, :3]).as_quat()), 0.5)
         self.reach = ReachTask(peak_speed_m_s=p.peak_speed_m_s, approach_time_constant_s=p.approach_time_constant_s)

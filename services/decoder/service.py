@@ -33,6 +33,10 @@ class DecoderParams:
     kind: str = param("ole", f"the kind of decoder the file holds: {', '.join(KINDS)}")
     expected_channels: int = param(192, "channels per bin: 192 (2 arrays, subject 1) or 384 (4 arrays, subject 2)")
 
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ParamError(f"{self.kind!r} is not one of {', '.join(KINDS)}", "kind")
+
 
 class Decoder(Service):
     """Decodes NEURAL_BINS into USER_COMMAND with a calibrated OLE or Kalman decoder."""
@@ -45,10 +49,8 @@ class Decoder(Service):
     def start(self, now: int) -> None:
         p = self.params
         if not p.decoder_path:
-            raise ParamError("decoder: decoder_path is empty; give the file that calibration wrote "
-                             "(--set decoder_path=PATH, see scripts/make_decoder.py)")
-        if p.kind not in KINDS:
-            raise ParamError(f"decoder: kind {p.kind!r} is not one of {', '.join(KINDS)}")
+            raise ParamError("is empty; give the file that calibration wrote (--set decoder_path=PATH, "
+                             "see scripts/make_decoder.py)", "decoder.decoder_path")
         self.decoder = KINDS[p.kind].load(p.decoder_path, p.expected_channels)
         self.refusing = Trouble(self.ctx, "decoder", "refusing bins", "decoding bins again")
         self.last_bin_index = None

@@ -12,11 +12,12 @@ use); a service passes ``load_templates()`` from its start-up, to keep that I/O 
 """
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import open3d as o3d
 
+from ait.runtime.params import param
 from services.perception.cloud import DepthFrame, points_from_depth
 from services.perception.detection import Detection
 from services.perception.plane import Plane, PlaneParams, find_table, standing_on
@@ -31,11 +32,11 @@ STAGES = ("cloud", "plane", "self_filter", "segment", "recognise", "refine")
 
 @dataclass(frozen=True)
 class PipelineParams:
-    plane: PlaneParams = field(default_factory=PlaneParams)
-    segment: SegmentParams = field(default_factory=SegmentParams)
-    voxel_m: float = 0.005
-    recognition: RecognitionParams = field(default_factory=RecognitionParams)
-    refine: RefineParams = field(default_factory=RefineParams)
+    voxel_m: float = param(0.005, "the cloud segmented and matched: one point per voxel of this size")
+    plane: PlaneParams = param(PlaneParams(), "the table")
+    segment: SegmentParams = param(SegmentParams(), "object candidates standing on it")
+    recognition: RecognitionParams = param(RecognitionParams(), "candidates matched to templates")
+    refine: RefineParams = param(RefineParams(), "ICP against the model: pose and fit")
 
 
 @dataclass(frozen=True, eq=False)

@@ -12,17 +12,18 @@ from dataclasses import dataclass
 import numpy as np
 import open3d as o3d
 
+from ait.runtime.params import param
 from services.perception.cloud import BadFrame
 
 
 @dataclass(frozen=True)
 class PlaneParams:
-    voxel_m: float = 0.015  # RANSAC's cloud: one point per voxel
-    inlier_m: float = 0.01  # the noise at 1.5 m is a few mm (structured light, quantised)
-    iterations: int = 60  # the table holds most points: 60 draws miss it with odds below 1e-6
-    max_tilt_rad: float = 0.17  # 10 deg from the world's up: any flatter plane is not a table
-    margin_m: float = 0.012  # a point must stand this far above the plane to belong on it
-    height_cap_m: float = 0.5  # nothing taller stands on the table; what is above is the arm
+    voxel_m: float = param(0.015, "RANSAC's cloud: one point per voxel of this size")
+    inlier_m: float = param(0.01, "a point this close to the plane is on it (the noise at 1.5 m is a few mm)")
+    iterations: int = param(60, "RANSAC draws (60 miss a table that holds most points with odds below 1e-6)")
+    max_tilt_rad: float = param(0.17, "a plane tilted more than this from the world's up is not a table")
+    margin_m: float = param(0.012, "a point must stand this far above the plane to belong on it")
+    height_cap_m: float = param(0.5, "nothing taller stands on the table; what is above is the arm")
 
 
 @dataclass(frozen=True)

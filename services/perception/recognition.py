@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from ait.runtime.params import param
 from services.perception.plane import Plane
 from services.perception.segment import Candidate
 from services.perception.templates import Templates
@@ -32,13 +33,13 @@ from services.perception.templates import Templates
 
 @dataclass(frozen=True)
 class RecognitionParams:
-    height_window_m: float = 0.015  # a candidate's top against a template's: noise and the hand's shadow
-    tolerance_m: float = 0.01  # a point on a surface: depth noise and quantisation (6 mm at 1.5 m)
-    search_cells: int = 2  # shifts tried about the candidate's centre, each way, in cells
-    min_score: float = 0.2  # below: not worth refining (the hand may hide most of an object's top)
-    visible_above_m: float = 0.012  # the plane stage's margin: no lower point reaches a candidate
-    hypotheses: int = 3  # types handed on to refinement, which picks the one the model fits best
-    max_points: int = 300  # scored, evenly taken: a fraction needs no more; a large fixture has thousands
+    height_window_m: float = param(0.015, "a candidate's top against a template's: noise and the hand's shadow")
+    tolerance_m: float = param(0.01, "a point this close to a surface is on it (6 mm quantisation at 1.5 m)")
+    search_cells: int = param(2, "shifts tried about the candidate's centre, each way, in cells")
+    min_score: float = param(0.2, "below this a match is not refined (the hand may hide most of a top)")
+    visible_above_m: float = param(0.012, "the plane stage's margin: no lower point reaches a candidate")
+    hypotheses: int = param(3, "types handed on to refinement, which keeps the one the model fits best")
+    max_points: int = param(300, "a candidate's points scored, evenly taken (a large fixture has thousands)")
 
 
 @dataclass(frozen=True, eq=False)

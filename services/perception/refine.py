@@ -16,6 +16,7 @@ import numpy as np
 import open3d as o3d
 from scipy.spatial.transform import Rotation
 
+from ait.runtime.params import param
 from services.perception.detection import Detection
 from services.perception.recognition import Match
 from services.perception.segment import Candidate
@@ -26,11 +27,11 @@ REGISTRATION = o3d.pipelines.registration
 
 @dataclass(frozen=True)
 class RefineParams:
-    max_correspondence_m: float = 0.015  # the coarse pose is within a cell and half a yaw step
-    iterations: int = 20
-    inlier_m: float = 0.006  # a point on the model: depth noise and quantisation (6 mm steps) at 1.5 m
-    min_fit: float = 0.85  # below: unknown. In the rig's frames the right type fits 0.93 and better,
-    # a wrong one of the same height 0.8 at most (the ball's model on a cube the hand half hides)
+    max_correspondence_m: float = param(0.015, "ICP's pairs: the coarse pose is within a cell and half a yaw step")
+    iterations: int = param(20, "ICP iterations")
+    inlier_m: float = param(0.006, "a point this close to the model is on it (6 mm quantisation at 1.5 m)")
+    min_fit: float = param(0.85, "a fit below this is unknown (the right type fits 0.93 and better, a wrong "
+                                 "one of the same height 0.8 at most)")
 
 
 def best_detection(candidate: Candidate, matches: list[Match], templates: Templates, table2world: np.ndarray,

@@ -11,15 +11,16 @@ from dataclasses import dataclass
 import numpy as np
 import open3d as o3d
 
+from ait.runtime.params import param
 from services.perception.plane import Plane
 
 
 @dataclass(frozen=True)
 class SegmentParams:
-    radius_m: float = 0.015
-    min_neighbours: int = 6  # DBSCAN's core points: a surface, not scattered noise
-    min_points: int = 12  # a 2.5 cm cube at 320x240 gives 17 (far edge, x 0.75) to 40 (near) thinned points
-    outlier_fraction: float = 0.02  # trimmed from each end of the extent: flying and noisy points
+    radius_m: float = param(0.015, "DBSCAN's neighbourhood radius")
+    min_neighbours: int = param(6, "DBSCAN's core points have this many neighbours: a surface, not noise")
+    min_points: int = param(12, "smaller clusters are not objects (a 2.5 cm cube at 320x240 gives 17 to 40)")
+    outlier_fraction: float = param(0.02, "trimmed from each end of the extent: flying and noisy points")
 
 
 @dataclass(frozen=True, eq=False)

@@ -25,7 +25,7 @@ from ait.robot.description import load_description
 from ait.runtime import Input, Periodic, Service, Trouble, param
 from services.perception.cloud import BadFrame, DepthFrame, decode_frame
 from services.perception.occlusion import seen_in
-from services.perception.pipeline import perceive
+from services.perception.pipeline import PipelineParams, perceive
 from services.perception.self_filter import RobotFilter, robot_joint_angles
 from services.perception.templates import load_templates
 from services.perception.tracking import Track, Tracker, TrackerParams
@@ -37,7 +37,7 @@ NUMBER = re.compile(r"[-+]?(\d+(\.\d*)?(e[-+]?\d+)?|nan|inf)", re.IGNORECASE)
 
 
 @dataclass(frozen=True)
-class PerceptionParams(TrackerParams):
+class PerceptionParams:
     self_filter_margin_m: float = param(0.025, "the robot's shapes grown by this much take its points out "
                                                "(covers joint errors of about 1 deg)")
     hidden_near_robot_m: float = param(0.1, "a track this close to the robot's shapes is hidden by it "
@@ -46,6 +46,8 @@ class PerceptionParams(TrackerParams):
                                    "front of it; more than an object's own half size")
     object_radius_m: float = param(0.04, "about a track's position, the part of the picture that must show its "
                                          "object whole for a missing detection to be a miss")
+    pipeline: PipelineParams = param(PipelineParams(), "each frame's stages: table, segmentation, recognition, ICP")
+    tracker: TrackerParams = param(TrackerParams(), "tracks across frames: gating, confirmation, smoothing")
 
 
 class Perception(Service):
@@ -67,7 +69,7 @@ class Perception(Service):
         self.robot = RobotFilter(description, p.self_filter_margin_m)
         self.near_robot = RobotFilter(description, p.hidden_near_robot_m)
         self.templates = load_templates()  # from the disk cache, built there on first use
-        self.tracker = Tracker(p)
+        self.tracker = Tracker(p.tracker)
         self.arm: deque[tuple[int, list[float]]] = deque(maxlen=ARM_HISTORY)
         self.hand = OPEN_FLAT_HAND
         self.good: tuple[int, list[Track]] = (0, [])  # the last usable frame's time (0: none) and tracks
@@ -91,7 +93,7 @@ class Perception(Service):
                                  msg.orientation, msg.depth_scale, msg.depth)
             decoded = clock()
             joints = robot_joint_angles(self._arm_at(msg.utime), *self.hand)
-            result = perceive(frame, joints, self.robot, clock, templates=self.templates)
+            result = perceive(frame, joints, self.robot, clock, self.params.pipeline, self.templates)
         except BadFrame as bad:
             return self._skip(bad.reason, now)
         perceived = clock()

@@ -31,6 +31,13 @@ class SimObjectsParams:
     detection_probability: float = param(0.95, "chance that an object in the scene is detected in a frame")
     keep_s: float = param(2.0, "a missed object is still reported for this long")
 
+    def __post_init__(self):
+        if not 0.0 <= self.detection_probability <= 1.0:
+            raise ParamError(f"must be in [0, 1], not {self.detection_probability}", "detection_probability")
+        for name in ("latency_s", "position_noise_m", "yaw_noise_rad", "keep_s"):
+            if not getattr(self, name) >= 0:
+                raise ParamError(f"must not be negative, not {getattr(self, name)}", name)
+
 
 class SimObjects(Service):
     """OBJECTS from SIM_TRUTH with noise, misses and latency (simulation only)."""
@@ -42,12 +49,6 @@ class SimObjects(Service):
     periodic = (Periodic("publish", hz="rate_hz"),)
 
     def start(self, now: int) -> None:
-        p = self.params
-        if not 0.0 <= p.detection_probability <= 1.0:
-            raise ParamError(f"sim_objects: detection_probability must be in [0, 1], not {p.detection_probability}")
-        for name in ("latency_s", "position_noise_m", "yaw_noise_rad", "keep_s"):
-            if getattr(p, name) < 0:
-                raise ParamError(f"sim_objects: {name} must not be negative, not {getattr(p, name)}")
         self.history: deque[msgs.sim_truth_t] = deque()
         self.track_ids: dict[str, int] = {}
         self.seen: dict[str, msgs.detected_object_t] = {}  # by instance name, the last report of each

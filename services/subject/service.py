@@ -68,7 +68,6 @@ class SubjectParams:
     profile: str = param("subject_1", f"the implant and its bins: {', '.join(PROFILE_BY_NAME)}")
     session_seed: int = param(0, "the recording day; the calibration's seed (make_decoder.py --seed) "
                                  "is the day the decoder was fitted on")
-    bin_rate_hz: float = param(0.0, "bins per second; 0: the profile's (33.3 Hz subject_1, 50 Hz subject_2)")
     visual_delay_s: float = param(0.2, "how old the subject's view of the arm, hand and objects is")
     seat_m: tuple[float, float, float] = param((0.5, 1.0, 0.45), "the subject's eyes, world: about 1 m to the "
                                                                   "robot's left, seated above the table")
@@ -88,16 +87,15 @@ class SubjectParams:
 
     def __post_init__(self):
         if self.profile not in PROFILE_BY_NAME:
-            raise ParamError(f"subject: profile {self.profile!r} is not one of {', '.join(PROFILE_BY_NAME)}")
-        profile_hz = 1e6 / round(PROFILE_BY_NAME[self.profile].bin_s * 1e6)
-        if self.bin_rate_hz == 0.0:
-            object.__setattr__(self, "bin_rate_hz", profile_hz)
-        elif abs(self.bin_rate_hz - profile_hz) > 1e-9:
-            raise ParamError(f"subject: bin_rate_hz {self.bin_rate_hz:g} is not {self.profile}'s "
-                             f"{profile_hz:g} Hz; leave it 0")
+            raise ParamError(f"{self.profile!r} is not one of {', '.join(PROFILE_BY_NAME)}", "profile")
         for name in ("visual_delay_s", "depth_error_m", "max_depth_error_m"):
             if not getattr(self, name) >= 0:
-                raise ParamError(f"subject: {name} must be >= 0, not {getattr(self, name)}")
+                raise ParamError(f"must be >= 0, not {getattr(self, name)}", name)
+
+    @property
+    def bin_hz(self) -> float:
+        """The profile's bins per second (33.3 Hz subject_1, 50 Hz subject_2), a whole period in us."""
+        return 1e6 / round(PROFILE_BY_NAME[self.profile].bin_s * 1e6)
 
 
 @dataclass(frozen=True)
@@ -118,12 +116,12 @@ class Subject(Service):
         Input("HAND_STATE", "on_hand_state"),
     )
     outputs = ("NEURAL_BINS",)
-    periodic = (Periodic("emit_bin", hz="bin_rate_hz"),)
+    periodic = (Periodic("emit_bin", hz="bin_hz"),)
 
     def start(self, now: int) -> None:
         p = self.params
         self.profile = PROFILE_BY_NAME[p.profile]
-        self.bin_us = round(1e6 / p.bin_rate_hz)
+        self.bin_us = round(1e6 / p.bin_hz)
         implant = Population.from_profile(self.profile, np.random.default_rng(self.profile.seed))
         self.population = session(implant, np.random.default_rng(p.session_seed))
         self.description = load_description()

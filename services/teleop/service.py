@@ -42,6 +42,17 @@ class TeleopParams:
     close_button: int = param(5, "gamepad: button held to close the hand (Xbox layout: right bumper)")
     open_button: int = param(4, "gamepad: button held to open the hand (Xbox layout: left bumper)")
 
+    def __post_init__(self):
+        if self.device not in DEVICES:
+            raise ParamError(f"{self.device!r} is not one of {', '.join(DEVICES)}", "device")
+        if not 0 < self.speed_m_s <= MAX_USER_SPEED_M_S:
+            raise ParamError(f"must be in (0, {MAX_USER_SPEED_M_S}], got {self.speed_m_s}", "speed_m_s")
+        for name in ("fine_scale", "grasp_speed"):
+            if not 0 < getattr(self, name) <= 1:
+                raise ParamError(f"must be in (0, 1], got {getattr(self, name)}", name)
+        if not 0 <= self.deadzone < 1:
+            raise ParamError(f"must be in [0, 1), got {self.deadzone}", "deadzone")
+
 
 class Teleop(Service):
     """Sends USER_COMMAND from a script, a keyboard or a gamepad."""
@@ -52,7 +63,6 @@ class Teleop(Service):
     periodic = (Periodic("tick", hz="rate_hz"),)
 
     def start(self, now: int) -> None:
-        _check(self.params)
         self.ctx.metrics.update(commands=0)
         self.device = None
         self.read: Callable[[int], Command | None] = getattr(self, f"_open_{self.params.device}")(now)
@@ -70,7 +80,7 @@ class Teleop(Service):
 
     def _open_script(self, now: int) -> Callable[[int], Command | None]:
         if not self.params.script_path:
-            raise ParamError("teleop: script_path is empty; give a YAML script (--set script_path=PATH)")
+            raise ParamError("is empty; give a YAML script (--set script_path=PATH)", "teleop.script_path")
         script = load_script(self.params.script_path)
         self.ctx.metrics.update(loops=0)
 
@@ -124,15 +134,3 @@ def user_command(now: int, command: Command, source: str) -> msgs.user_command_t
     msg.grasp_velocity = command.grasp
     msg.source = source
     return msg
-
-
-def _check(p: TeleopParams) -> None:
-    if p.device not in DEVICES:
-        raise ParamError(f"teleop: device {p.device!r} is not one of {', '.join(DEVICES)}")
-    if not 0 < p.speed_m_s <= MAX_USER_SPEED_M_S:
-        raise ParamError(f"teleop: speed_m_s must be in (0, {MAX_USER_SPEED_M_S}], got {p.speed_m_s}")
-    if not 0 < p.fine_scale <= 1 or not 0 < p.grasp_speed <= 1:
-        raise ParamError(f"teleop: fine_scale and grasp_speed must be in (0, 1], got {p.fine_scale}, "
-                         f"{p.grasp_speed}")
-    if not 0 <= p.deadzone < 1:
-        raise ParamError(f"teleop: deadzone must be in [0, 1), got {p.deadzone}")

@@ -77,19 +77,20 @@ class TrialsParams:
 
     def __post_init__(self):
         if self.protocol not in PROTOCOLS:
-            raise ParamError(f"trials: protocol {self.protocol!r} is not one of {', '.join(PROTOCOLS)}")
+            raise ParamError(f"{self.protocol!r} is not one of {', '.join(PROTOCOLS)}", "protocol")
         if self.mode not in MODES:
-            raise ParamError(f"trials: mode {self.mode!r} is not one of {', '.join(MODES)}")
-        if self.trials < 1 or self.time_limit_s <= 0:
-            raise ParamError(f"trials: trials ({self.trials}) and time_limit_s ({self.time_limit_s}) must be positive")
+            raise ParamError(f"{self.mode!r} is not one of {', '.join(MODES)}", "mode")
+        for name in ("trials", "time_limit_s"):
+            if not getattr(self, name) > 0:
+                raise ParamError(f"must be positive, not {getattr(self, name)}", name)
         for name in ("grasp_s", "let_go_s"):
             if not 0 <= getattr(self, name) < np.inf:
-                raise ParamError(f"trials: {name} must be a duration >= 0, not {getattr(self, name)}")
+                raise ParamError(f"must be a duration >= 0, not {getattr(self, name)}", name)
         if self.protocol == "arat" and f"arat_{self.object}" not in scene_names():
-            raise ParamError(f"trials: no ARAT scene for object {self.object!r} (objects: {', '.join(ARAT_OBJECTS)})")
+            raise ParamError(f"no ARAT scene for {self.object!r} (objects: {', '.join(ARAT_OBJECTS)})", "object")
         if self.protocol == "multi_object" and self.object not in ("", *multi_object_blocks()):
-            raise ParamError(f"trials: multi_object names one of {', '.join(multi_object_blocks())} or '', "
-                             f"not {self.object!r}")
+            raise ParamError(f"multi_object names one of {', '.join(multi_object_blocks())} or '', "
+                             f"not {self.object!r}", "object")
 
 
 @dataclass(frozen=True)

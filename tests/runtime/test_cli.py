@@ -20,7 +20,7 @@ def test_overrides_go_to_the_named_service_only(tmp_path, capsys):
     assert main(["lockstep", "monitor", *NOISY, "--seconds", "1", "--config", str(config),
                  "--set", "monitor.expected=[servo]"]) == 0
     assert main(["lockstep", "monitor", "--seconds", "1", "--set", "monitor.nope=1"]) == 2
-    assert "unknown parameter 'nope' for MonitorParams" in capsys.readouterr().err
+    assert "--set: monitor.nope: unknown parameter of MonitorParams" in capsys.readouterr().err
 
 
 def test_services_lists_channels_tasks_and_parameters(capsys):

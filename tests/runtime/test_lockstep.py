@@ -56,7 +56,7 @@ def test_a_rate_named_by_a_parameter_is_read_from_the_parameters_and_checked():
 
         periodic = (Periodic("tick", hz="rate"),)
 
-    with pytest.raises(ValueError, match="takes its rate from 'rate', which is not one of its parameters"):
+    with pytest.raises(ValueError, match="takes its rate from 'rate', which its parameters do not have"):
         Misnamed.check_declarations()
 
 

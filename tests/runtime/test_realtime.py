@@ -49,7 +49,7 @@ def test_a_bad_parameter_is_refused_before_the_service_starts():
     process = start_service("monitor", private_url(), "--set", "silence_timeout_s=soon")
     output, _ = process.communicate(timeout=15)
     assert process.returncode == 2
-    assert "parameter 'silence_timeout_s': expected a number, got 'soon'" in output
+    assert "ait run: --set: silence_timeout_s: expected a number, got 'soon'" in output
 
 
 def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overruns():

@@ -1,7 +1,7 @@
 import pytest
 
 from services.assist import Assist
-from services.assist.service import AssistParams
+from services.assist.params import AssistParams
 from services.emulator.service import EmulatorParams
 from services.servo.params import ServoParams
 from tests.services.servo.conftest import ServoRig

@@ -8,7 +8,7 @@ import pytest
 from ait import msgs
 from ait.bci.intention import IntentionNoise
 from services.assist import Assist
-from services.assist.service import AssistParams
+from services.assist.params import AssistParams
 from services.emulator.service import EmulatorParams
 from services.servo.params import ServoParams
 from services.sim_objects import SimObjects

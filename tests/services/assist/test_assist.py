@@ -9,7 +9,7 @@ from ait import msgs
 from ait.robot.kinematics import grasp_pose
 from ait.runtime import Lockstep, ParamError
 from services.assist import Assist
-from services.assist.service import AssistParams
+from services.assist.params import AssistParams
 from services.servo.task_space import rotation_error
 from tests.services.servo.conftest import DESCRIPTION, grasp
 
@@ -54,19 +54,24 @@ def test_a_refused_command_sends_no_target_and_silence_lets_the_deadman_stop_the
     assert hand_speed < 0.01, "stopped and holding"
 
 
-@pytest.mark.parametrize("params, message", [
-    (AssistParams(mode="shared"), "mode 'shared' is not one of dc, ait"),
-    (AssistParams(wrist_pose="upside_down"), "wrist_pose 'upside_down' is not one of home, neutral"),
-    (AssistParams(max_angular_speed=0.0), "max_angular_speed must be positive"),
-    (AssistParams(steady_reports=0), "steady_reports must be at least 1"),
-    (AssistParams(moved_m=-0.01), "moved_m must be positive"),
-    (AssistParams(release_area_lower_m=(0.5, 0.0, 0.0), release_area_upper_m=(0.4, 0.1, 0.1)),
-     "release_area_lower_m .* is above its upper corner"),
+@pytest.mark.parametrize("values, message", [
+    ({"mode": "shared"}, "mode: 'shared' is not one of dc, ait"),
+    ({"max_angular_speed": 0.0}, "max_angular_speed: must be positive"),
+    ({"steady_reports": 0}, "steady_reports: must be at least 1"),
+    ({"moved_m": -0.01}, "moved_m: must be positive"),
+    ({"alpha_min": 1.0}, r"alpha_min: must be in \(0, 1\)"),
+    ({"release_area_lower_m": (0.5, 0.0, 0.0), "release_area_upper_m": (0.4, 0.1, 0.1)},
+     "release_area_lower_m: .* is above its upper corner"),
 ])
-def test_bad_parameters_are_refused_at_start(params, message):
+def test_bad_parameters_are_refused_with_their_key(values, message):
+    with pytest.raises(ParamError, match=message):
+        AssistParams(**values)
+
+
+def test_a_wrist_pose_the_robot_lacks_is_refused_at_start():
     with Lockstep() as sim:
-        sim.add(Assist, params)
-        with pytest.raises(ParamError, match=message):
+        sim.add(Assist, AssistParams(wrist_pose="upside_down"))
+        with pytest.raises(ParamError, match="assist.wrist_pose: 'upside_down' is not one of home, neutral"):
             sim.start()
 
 

@@ -9,7 +9,8 @@ from ait import msgs, quaternions
 from ait.model_library import load_object
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
-from services.assist.autonomy import Autonomy, AutonomyParams, SeenObject
+from services.assist.autonomy import Autonomy, SeenObject
+from services.assist.params import AssistParams
 
 DESCRIPTION = load_description()
 NEUTRAL = DESCRIPTION.arm.neutral_rad
@@ -19,9 +20,11 @@ DT = 0.02
 UPRIGHT = np.array([0.0, 0.0, 0.0, 1.0])
 
 
-def autonomy(**params) -> Autonomy:
+def autonomy(release_area_m=None, **params) -> Autonomy:
     wrist = np.array([0.7071068, 0.7071068, 0.0, 0.0])
-    return Autonomy(AutonomyParams(**params), DESCRIPTION, wrist, LIMITS[:, 0], LIMITS[:, 1])
+    if release_area_m is not None:
+        params.update(release_area_lower_m=release_area_m[0], release_area_upper_m=release_area_m[1])
+    return Autonomy(AssistParams(**params), DESCRIPTION, wrist, LIMITS[:, 0], LIMITS[:, 1])
 
 
 def hand_at(position) -> np.ndarray:
@@ -46,7 +49,7 @@ def test_without_objects_there_is_no_assistance():
 
 
 def test_above_a_cube_the_top_grasp_is_offered_and_alpha_follows_the_progress():
-    assist = autonomy(slope=10.0, alpha_min=0.2)
+    assist = autonomy(arbitration_slope=10.0, alpha_min=0.2)
     top = 0.0375 + 0.03  # the top grasp: 3 cm above the centre
     decision = decide(assist, (0.6, 0.0, top + 0.075), objects=[cube(7, 0.6, 0.0)])  # halfway down its envelope
     assert decision.chosen_track_id == 7 and decision.chosen_grasp.startswith("top")

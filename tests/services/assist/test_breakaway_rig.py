@@ -6,7 +6,8 @@ import numpy as np
 
 from ait import msgs
 from services.assist import Assist
-from services.assist.service import AssistParams
+from services.assist.arbitration import BreakAwayParams
+from services.assist.params import AssistParams
 from services.emulator.service import EmulatorParams
 from services.servo.params import ServoParams
 from services.sim_objects import SimObjects
@@ -14,9 +15,9 @@ from services.sim_objects.service import SimObjectsParams
 from tests.services.assist.test_ait_grasp import COMMAND_PERIOD_S, CUBE
 from tests.services.servo.conftest import ServoRig, grasp
 
-PARAMS = AssistParams(mode="ait", breakaway_hold_s=0.5)
+PARAMS = AssistParams(mode="ait", breakaway=BreakAwayParams(hold_s=0.5))
 # the push's low-pass (0.3 s) reaches 0.08 of its 0.12 m/s after 0.3 ln 3 = 0.33 s; then the hold
-STATED_S = 0.3 * np.log(3.0) + PARAMS.breakaway_hold_s
+STATED_S = 0.3 * np.log(3.0) + PARAMS.breakaway.hold_s
 
 
 def command(now: int, velocity) -> msgs.user_command_t:

@@ -6,9 +6,9 @@ import pytest
 
 from ait import msgs
 from ait.bci.population import SUBJECT_1
+from ait.calibration.session import run_block
 from ait.runtime import ParamError
 from services.calibration import Calibration
-from services.calibration.rig import run_block
 from services.calibration.service import CalibrationParams
 
 
@@ -17,10 +17,10 @@ def test_its_declarations_name_contract_channels_and_real_methods():
 
 
 @pytest.mark.parametrize("params, message", [
-    (dict(mode="guess"), "mode 'guess' is not one of watch, assist, held_out"),
-    (dict(attenuation=1.5), "attenuation must be within 0..1"),
-    (dict(min_radius_m=0.2, max_radius_m=0.1), "0 < min_radius_m <= max_radius_m"),
-    (dict(n_targets=0), "n_targets must be at least 1"),
+    (dict(mode="guess"), "mode: 'guess' is not one of watch, assist, held_out"),
+    (dict(attenuation=1.5), "attenuation: must be within 0..1"),
+    (dict(min_radius_m=0.2, max_radius_m=0.1), "min_radius_m: must satisfy 0 < min_radius_m <= max_radius_m"),
+    (dict(n_targets=0), "n_targets: must be at least 1"),
 ])
 def test_parameters_it_cannot_use_are_refused(params, message):
     with pytest.raises(ParamError, match=message):
@@ -28,7 +28,7 @@ def test_parameters_it_cannot_use_are_refused(params, message):
 
 
 def test_in_observation_the_arm_reaches_every_target_and_every_bin_is_labelled():
-    counts, ideal, block = run_block(SUBJECT_1, 0, 1, CalibrationParams(mode="watch", n_targets=2))
+    counts, ideal, block = run_block(SUBJECT_1, 0, 1, {"mode": "watch", "n_targets": 2})
     assert (block.trials, block.arrived, block.timed_out) == (4, 4, 0)
     assert counts.shape == (block.bins, SUBJECT_1.n_channels) and ideal.shape == (block.bins, 4)
     assert block.bins == pytest.approx(block.seconds / SUBJECT_1.bin_s, abs=20), "bins from the first trial on"
@@ -39,7 +39,7 @@ def test_in_observation_the_arm_reaches_every_target_and_every_bin_is_labelled()
 
 def test_a_reach_block_tells_the_subject_each_target_after_closing_the_hand(tmp_path):
     log_path = tmp_path / "held_out.lcmlog"
-    _, ideal, block = run_block(SUBJECT_1, 0, 2, CalibrationParams(mode="held_out", n_targets=1), record=log_path)
+    _, ideal, block = run_block(SUBJECT_1, 0, 2, {"mode": "held_out", "n_targets": 1}, record=log_path)
     log = lcm.EventLog(str(log_path), "r")
     tasks = [msgs.task_t.decode(event.data) for event in log if event.channel == "TASK"]
     log.close()

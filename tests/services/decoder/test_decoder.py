@@ -57,17 +57,21 @@ def test_bins_of_another_array_configuration_are_refused_with_a_degraded_heartbe
 
 
 @pytest.mark.parametrize("params, error, message", [
-    (dict(decoder_path=""), ParamError, "decoder_path is empty"),
+    (dict(decoder_path=""), ParamError, "decoder.decoder_path: is empty"),
     (dict(decoder_path="missing.npz"), DecoderFileError, "missing.npz: not a readable decoder file"),
     (dict(expected_channels=384), DecoderFileError, "calibrated for 192 channels, but the incoming bins have 384"),
     (dict(kind="kalman"), DecoderFileError, "is a ole decoder, expected kalman"),
-    (dict(kind="lda"), ParamError, "kind 'lda' is not one of ole, kalman"),
-], ids=["empty path", "missing file", "channel count", "kind", "unknown kind"])
+], ids=["empty path", "missing file", "channel count", "kind"])
 def test_a_decoder_it_cannot_use_is_refused_at_start(decoder_path, params, error, message):
     with Lockstep() as sim:
         sim.add(Decoder, DecoderParams(**{"decoder_path": str(decoder_path), **params}))
         with pytest.raises(error, match=message):
             sim.start()
+
+
+def test_an_unknown_kind_is_refused():
+    with pytest.raises(ParamError, match="kind: 'lda' is not one of ole, kalman"):
+        DecoderParams(kind="lda")
 
 
 def test_an_unreadable_file_is_refused_at_start(tmp_path):

@@ -10,6 +10,7 @@ from pathlib import Path
 import lcm
 import pytest
 
+from ait.rig.config import RigConfig
 from ait.runtime import Lockstep
 from ait.tools.lcm_install import native_binary
 from ait.tools.replay import replay
@@ -33,22 +34,23 @@ def recorded(decoder_path, tmp_path) -> Path:
 
 
 def test_replaying_the_recorded_bins_gives_the_recorded_commands_bit_for_bit(decoder_path, recorded):
-    fed, comparisons = replay(recorded, [(Decoder, DecoderParams(decoder_path=str(decoder_path)))], seed=5)
+    fed, comparisons = replay(recorded, decoder_rig(decoder_path, seed=5))
     assert fed == 60
     assert [(c.channel, c.recorded, c.replayed, c.identical) for c in comparisons] == [("USER_COMMAND", 60, 60, 60)]
 
 
 def test_ait_replay_checks_the_log_and_tells_another_decoders_commands_apart(decoder_path, recorded, tmp_path):
-    same = ait_replay(recorded, f"decoder_path={decoder_path}", "--check", "--record", str(tmp_path / "again.lcmlog"))
+    again = tmp_path / "again.lcmlog"
+    same = ait_replay(recorded, f"decoder.decoder_path={decoder_path}", "--check", "--record", str(again))
     assert same.returncode == 0, same.stderr
     assert "USER_COMMAND: 60 in the log, 60 replayed, 60 identical" in same.stdout
-    assert [e.data for e in lcm.EventLog(str(tmp_path / "again.lcmlog"), "r") if e.channel == "USER_COMMAND"] == \
+    assert [e.data for e in lcm.EventLog(str(again), "r") if e.channel == "USER_COMMAND"] == \
         [e.data for e in lcm.EventLog(str(recorded), "r") if e.channel == "USER_COMMAND"]
 
     other = tmp_path / "other_day.npz"
     subprocess.run([sys.executable, str(REPO / "scripts" / "make_decoder.py"), str(other), "--seed", "4"],
                    check=True, capture_output=True)
-    differs = ait_replay(recorded, f"decoder_path={other}", "--check")
+    differs = ait_replay(recorded, f"decoder.decoder_path={other}", "--check")
     assert differs.returncode == 1
     assert "USER_COMMAND: 60 in the log, 60 replayed, 0 identical" in differs.stdout
 
@@ -57,8 +59,13 @@ def test_ait_replay_refuses_a_log_without_the_services_inputs(decoder_path, tmp_
     empty = tmp_path / "teleop_only.lcmlog"
     with Lockstep(record=empty) as sim:
         sim.run_for(0.1)
-    result = ait_replay(empty, f"decoder_path={decoder_path}")
+    result = ait_replay(empty, f"decoder.decoder_path={decoder_path}")
     assert result.returncode == 2 and "no events on NEURAL_BINS: nothing to feed" in result.stderr
+
+
+def decoder_rig(decoder_path: Path, seed: int = 0) -> RigConfig:
+    return RigConfig(services=("decoder",), objects_from="none", seed=seed,
+                     params={"decoder": DecoderParams(decoder_path=str(decoder_path))})
 
 
 def ait_replay(log: Path, *args: str) -> subprocess.CompletedProcess:
@@ -136,5 +143,5 @@ def test_bins_logged_by_lcm_logger_and_played_by_lcm_logplayer_give_the_live_com
         stop(decoder)
     assert replayed.received == live.received, "the commands of the played log are the live ones, bit for bit"
 
-    fed, comparisons = replay(log, [(Decoder, DecoderParams(decoder_path=str(decoder_path)))])
+    fed, comparisons = replay(log, decoder_rig(decoder_path))
     assert (fed, comparisons[0].identical) == (N_BINS, N_BINS), "and so are those of ait replay in lockstep"

@@ -15,6 +15,7 @@ from services.camera import Camera
 from services.emulator import Emulator
 from services.emulator.service import EmulatorParams
 from services.perception.service import Perception, PerceptionParams
+from services.perception.tracking import TrackerParams
 from tests.fixtures.ik import grasp_ik, palm_down_at
 from tests.fixtures.services import JointHold
 from tests.services.camera.conftest import sim_truth, wam_state
@@ -57,7 +58,7 @@ def cube_tracks(message: msgs.objects_t) -> list[msgs.detected_object_t]:
 @pytest.fixture(scope="module")
 def rig():
     """One rig for the module's tests, which run in order on it: static, moved, occluded."""
-    rig = Rig(PerceptionParams(drop_after_s=0.3))
+    rig = Rig(PerceptionParams(tracker=TrackerParams(drop_after_s=0.3)))
     yield rig
     rig.sim.close()
 
@@ -111,7 +112,7 @@ def test_the_arm_passing_in_front_of_the_cube_does_not_drop_its_track(rig):
     during = rig.since(started)
     assert all([o.track_id for o in cube_tracks(m)] == [before.track_id] for m in during)
     unseen = [m for m in during if cube_tracks(m)[0].last_seen_utime < m.frame_utime]
-    assert len(unseen) * FRAME_US / 1e6 > rig.perception.params.drop_after_s, \
+    assert len(unseen) * FRAME_US / 1e6 > rig.perception.params.tracker.drop_after_s, \
         "hidden for longer than a missed track is kept"
     assert cube_tracks(during[-1])[0].last_seen_utime == during[-1].frame_utime, "seen again"
 

@@ -55,10 +55,8 @@ def test_the_same_seed_gives_the_same_reports():
 
 
 def test_a_probability_outside_0_to_1_is_refused():
-    with Lockstep() as sim:
-        sim.add(SimObjects, SimObjectsParams(detection_probability=1.5))
-        with pytest.raises(ParamError, match="detection_probability must be in"):
-            sim.start()
+    with pytest.raises(ParamError, match="detection_probability: must be in"):
+        SimObjectsParams(detection_probability=1.5)
 
 
 def quaternion(euler: str, *angles_rad: float) -> np.ndarray:

@@ -7,7 +7,7 @@ from ait import msgs
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
 from services.assist import Assist
-from services.assist.service import AssistParams
+from services.assist.params import AssistParams
 from services.decoder import Decoder
 from services.decoder.service import DecoderParams
 from services.emulator.service import EmulatorParams

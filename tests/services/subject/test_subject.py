@@ -133,10 +133,9 @@ def test_watching_decodes_the_seen_motion_at_the_engagement_of_observation(decod
 
 
 @pytest.mark.parametrize("params, message", [
-    (dict(profile="subject_3"), "profile 'subject_3' is not one of subject_1, subject_2"),
-    (dict(profile="subject_2", bin_rate_hz=33.0), "bin_rate_hz 33 is not subject_2's 50 Hz; leave it 0"),
-    (dict(visual_delay_s=-0.1), "visual_delay_s must be >= 0"),
-    (dict(depth_error_m=float("nan")), "depth_error_m must be >= 0, not nan"),
+    (dict(profile="subject_3"), "profile: 'subject_3' is not one of subject_1, subject_2"),
+    (dict(visual_delay_s=-0.1), "visual_delay_s: must be >= 0"),
+    (dict(depth_error_m=float("nan")), "depth_error_m: must be >= 0, not nan"),
 ])
 def test_parameters_it_cannot_use_are_refused(params, message):
     with pytest.raises(ParamError, match=message):
@@ -144,8 +143,8 @@ def test_parameters_it_cannot_use_are_refused(params, message):
 
 
 def test_the_bin_rate_is_the_profiles():
-    assert SubjectParams().bin_rate_hz == pytest.approx(1e6 / 30000)
-    assert SubjectParams(profile="subject_2").bin_rate_hz == 50.0
+    assert SubjectParams().bin_hz == pytest.approx(1e6 / 30000)
+    assert SubjectParams(profile="subject_2").bin_hz == 50.0
 
 
 def test_the_subject_aims_at_the_library_grasp_from_above_that_closes_the_whole_hand():

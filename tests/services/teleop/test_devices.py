@@ -9,7 +9,7 @@ import pygame
 import pytest
 
 from ait import msgs
-from ait.runtime import Lockstep
+from ait.runtime import Lockstep, ParamError
 from services.teleop import Teleop
 from services.teleop.devices import DeviceUnavailable
 from services.teleop.service import TeleopParams
@@ -163,8 +163,6 @@ def test_the_keyboard_without_a_display_is_refused_at_start(monkeypatch):
             sim.start()
 
 
-def test_an_unknown_device_is_refused_at_start():
-    with Lockstep() as sim:
-        sim.add(Teleop, TeleopParams(device="mouse"))
-        with pytest.raises(ValueError, match="device 'mouse' is not one of script, keyboard, gamepad"):
-            sim.start()
+def test_an_unknown_device_is_refused():
+    with pytest.raises(ParamError, match="device: 'mouse' is not one of script, keyboard, gamepad"):
+        TeleopParams(device="mouse")

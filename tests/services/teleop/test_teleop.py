@@ -53,7 +53,7 @@ def test_the_rate_is_a_parameter(script_path):
 def test_an_empty_script_path_is_refused_at_start():
     with Lockstep() as sim:
         sim.add(Teleop)
-        with pytest.raises(ParamError, match="script_path is empty"):
+        with pytest.raises(ParamError, match="teleop.script_path: is empty"):
             sim.start()
 
 

@@ -7,7 +7,7 @@ from ait import msgs
 from ait.runtime import Lockstep
 from ait.study.protocols import PROTOCOLS, release_area_m
 from services.assist import Assist
-from services.assist.service import AssistParams
+from services.assist.params import AssistParams
 from services.decoder import Decoder
 from services.decoder.service import DecoderParams
 from services.emulator import Emulator

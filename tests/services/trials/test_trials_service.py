@@ -160,10 +160,11 @@ def test_a_mode_label_the_assist_contradicts_degrades_the_heartbeat(rig):
 
 
 @pytest.mark.parametrize("params, message", [
-    (dict(protocol="arat", object="cube_50mm", trials=0), "trials \\(0\\) and time_limit_s"),
-    (dict(protocol="arat", object="cube_50mm", grasp_s=float("nan")), "grasp_s must be a duration >= 0, not nan"),
-    (dict(protocol="arat", object="cube_50mm", let_go_s=-0.1), "let_go_s must be a duration >= 0"),
-    (dict(protocol="arat", object="cube_500mm"), "no ARAT scene for object 'cube_500mm'"),
+    (dict(protocol="arat", object="cube_50mm", trials=0), "trials: must be positive, not 0"),
+    (dict(protocol="arat", object="cube_50mm", time_limit_s=0.0), "time_limit_s: must be positive"),
+    (dict(protocol="arat", object="cube_50mm", grasp_s=float("nan")), "grasp_s: must be a duration >= 0, not nan"),
+    (dict(protocol="arat", object="cube_50mm", let_go_s=-0.1), "let_go_s: must be a duration >= 0"),
+    (dict(protocol="arat", object="cube_500mm"), "object: no ARAT scene for 'cube_500mm'"),
 ])
 def test_parameters_it_cannot_use_are_refused(params, message):
     with pytest.raises(ParamError, match=message):

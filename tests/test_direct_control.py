@@ -1,7 +1,7 @@
 """Direct control's target and status, field by field."""
 
 from ait import msgs
-from services.assist.direct import Wrist, direct_status, direct_target
+from ait.direct_control import Wrist, direct_status, direct_target
 
 Target = msgs.servo_target_t
 WRIST = Wrist((0.7071068, 0.7071068, 0.0, 0.0), 0.5)

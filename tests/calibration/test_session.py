@@ -8,10 +8,10 @@ import yaml
 from ait import msgs
 from ait.bci.ole import OleDecoder
 from ait.bci.population import SUBJECT_1, SUBJECT_2
+from ait.calibration.cli import report_path, step1_path
+from ait.calibration.session import Session, calibrate_on_rig
 from ait.cli import main
 from ait.runtime import Lockstep
-from ait.tools.calibrate import report_path, step1_path
-from services.calibration.rig import Session, calibrate_on_rig
 from services.decoder import Decoder
 from services.decoder.service import DecoderParams
 from services.subject import Subject

@@ -1,8 +1,8 @@
 """The two-step calibration on the simulated rig: every block a lockstep run of the real services.
 
 Each block runs the emulator, the servo, the subject (on the session being calibrated) and the
-calibration experimenter (:mod:`.service`); step 2 adds the decoder service, loading the step-1
-decoder from its file as it would on the rig. Between blocks the arm starts again from the neutral
+calibration experimenter (the ``calibration`` service); step 2 adds the decoder service, loading the
+step-1 decoder from its file as it would on the rig. Between blocks the arm starts again from the neutral
 pose, as after a pause in a session. The fits and scores are :mod:`ait.bci.calibration`'s: step 1 on
 the observation block, step 2 on the assisted blocks pooled, both against the ideal velocities, and
 both decoders scored on the same counts of a held-out block.
@@ -12,7 +12,8 @@ each block's lockstep seed (targets, motor noise, counts), so one seed gives the
 for bit.
 """
 
-from dataclasses import asdict, dataclass, replace
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -20,18 +21,17 @@ import numpy as np
 from ait.bci.calibration import ASSISTANCE_SCHEDULE, Report, decoded_by, fit_step, report, smoothed_hz
 from ait.bci.ole import OleDecoder
 from ait.bci.population import SubjectProfile
-from ait.runtime import Lockstep
-from services.calibration.service import Calibration, CalibrationParams
-from services.decoder import Decoder
-from services.decoder.service import DecoderParams
-from services.emulator import Emulator
-from services.emulator.service import EmulatorParams
-from services.servo import Servo
-from services.servo.params import ServoParams
-from services.subject import Subject
-from services.subject.service import SubjectParams
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
 
 AXES = ("vx", "vy", "vz", "grasp")
+SERVICES = ("emulator", "servo", "subject", "calibration")  # and the decoder in step 2
+
+
+def calibration_rig() -> RigConfig:
+    """Every block's rig: the arm starts from the neutral pose, as after a pause in a session."""
+    return RigConfig(services=SERVICES, objects_from="none").updated({"emulator": {"start_pose": "neutral"}},
+                                                                     "calibration")
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,8 @@ class Session:
     # step 1: a watcher follows the motion it sees, a visual delay late, so each bin's rates are
     # fitted to the ideal velocity this long before it (fitting them unshifted halves r on vz)
     observation_lag_s: float = 0.2
-    block: CalibrationParams = CalibrationParams()  # the rest of each block's parameters
+    # every block's rig and the parameters of its services (the calibration experimenter's too)
+    rig: RigConfig = field(default_factory=calibration_rig)
 
 
 @dataclass(frozen=True)
@@ -76,8 +77,8 @@ def calibrate_on_rig(profile: SubjectProfile, seed: int, step1_path: Path,
     blocks: list[Block] = []
 
     def run(mode: str, n_targets: int, attenuation: float = 0.0, decoder_path: Path | None = None):
-        params = replace(session.block, mode=mode, n_targets=n_targets, attenuation=attenuation)
-        counts, ideal, block = run_block(profile, seed, next(block_seeds), params, decoder_path)
+        values = {"mode": mode, "n_targets": n_targets, "attenuation": attenuation}
+        counts, ideal, block = run_block(profile, seed, next(block_seeds), values, decoder_path, rig=session.rig)
         blocks.append(block)
         return counts, ideal
 
@@ -90,19 +91,23 @@ def calibrate_on_rig(profile: SubjectProfile, seed: int, step1_path: Path,
                           step1, step2, blocks)
 
 
-def run_block(profile: SubjectProfile, session_seed: int, lockstep_seed: int, params: CalibrationParams,
-              decoder_path: Path | None = None, record: Path | None = None) -> tuple[np.ndarray, np.ndarray, Block]:
-    """One block in lockstep until its last trial is done: (T, N) counts, (T, 4) ideal velocities;
-    ``record``: an .lcmlog of everything on the bus."""
-    p = params
+def run_block(profile: SubjectProfile, session_seed: int, lockstep_seed: int, block: Mapping,
+              decoder_path: Path | None = None, record: Path | None = None,
+              rig: RigConfig | None = None) -> tuple[np.ndarray, np.ndarray, Block]:
+    """One block in lockstep until its last trial is done: (T, N) counts, (T, 4) ideal velocities.
+    ``block``: the calibration experimenter's parameters (mode, n_targets, ...); ``record``: an
+    .lcmlog of everything on the bus; ``rig``: the block's rig (default :func:`calibration_rig`)."""
+    rig = rig or calibration_rig()
+    values = {"seed": lockstep_seed, "subject": {"profile": profile.name, "session_seed": session_seed},
+              "calibration": dict(block)}
+    if decoder_path is not None:
+        values.update(services=[*rig.services, "decoder"],
+                      decoder={"decoder_path": str(decoder_path), "expected_channels": profile.n_channels})
+    rig = rig.updated(values, "calibration")
+    p = rig.params_of("calibration")
     longest_s = 1.0 + 2 * p.n_targets * (p.trial_timeout_s + p.close_s + p.dwell_s)
-    with Lockstep(seed=lockstep_seed, record=record) as sim:
-        sim.add(Emulator, EmulatorParams(start_pose="neutral"))
-        sim.add(Servo, ServoParams())
-        sim.add(Subject, SubjectParams(profile=profile.name, session_seed=session_seed))
-        if decoder_path is not None:
-            sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path), expected_channels=profile.n_channels))
-        calibration: Calibration = sim.add(Calibration, params)
+    with compose(rig, record=record) as sim:
+        calibration = sim.service("calibration")
         start = sim.now
         sim.run_for(longest_s, stop_when=lambda: calibration.done)
         seconds = (sim.now - start) / 1e6

@@ -3,6 +3,8 @@
 In the paper's experiments the user commands 4 DoF in both modes; the computer holds the rest. The
 translation is a velocity target, so the servo's workspace limits, elbow avoidance and compliance
 still apply; the orientation is a pose target, so it comes back after a contact turned the hand.
+The assist service (mode dc, and AIT without assistance) and the calibration experimenter (step 2's
+attenuated command) both send it.
 """
 
 from dataclasses import dataclass
