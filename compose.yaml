@@ -7,11 +7,17 @@
 # bridge. To spread the rig over a lab's machines, give every host the same URL with ttl=1:
 #
 #     LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=1' docker compose up
+#
+# Each service reads its parameters from its section of the rig config, config/rig.yaml unless
+# AIT_RIG_CONFIG names another file under config/ (mounted at /rig/config):
+#
+#     AIT_RIG_CONFIG=config/mine.yaml docker compose up
 
 name: ait-rig
 
 x-environment: &environment
   LCM_DEFAULT_URL: ${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
+  AIT_RIG_CONFIG: ${AIT_RIG_CONFIG:-config/rig.yaml}
   PYTHONUNBUFFERED: "1"  # lines reach the merged output as they are written
 
 x-service: &service
@@ -20,13 +26,16 @@ x-service: &service
   network_mode: host
   restart: unless-stopped
   environment: *environment
+  volumes:
+    - ./config:/rig/config:ro
 
 services:
   logger:
     <<: *service
     # a relative folder: /rig/logs in the container (WORKDIR /rig), ./logs under `ait rig up`
     command: ["ait", "record", "--dir", "logs", "--", "--quiet"]
-    volumes:
+    volumes:  # (a service's own volumes replace the shared ones)
+      - ./config:/rig/config:ro
       - ./logs:/rig/logs
 
   emulator:
@@ -53,9 +62,9 @@ services:
 
   assist:
     <<: *service
-    # USER_COMMAND to SERVO_TARGET, once per command, with autonomy infused teleoperation;
-    # mode=dc for direct control (the user's velocities as they are)
-    command: ["ait", "run", "assist", "--set", "mode=ait"]
+    # USER_COMMAND to SERVO_TARGET, once per command, with autonomy infused teleoperation
+    # (the rig config's assist.mode: ait; dc for direct control, the user's velocities as they are)
+    command: ["ait", "run", "assist"]
     healthcheck:
       test: ["CMD", "ait", "health", "assist", "--timeout-s", "3"]
       interval: 10s
@@ -99,10 +108,11 @@ services:
   decoder:
     <<: *service
     # NEURAL_BINS to USER_COMMAND. It refuses to start without its decoder file, which calibration
-    # writes: `python scripts/make_decoder.py decoders/subject_1.npz` (/rig/decoders in the container,
-    # ./decoders under `ait rig up`); for subject 2, also --set expected_channels=384
-    command: ["ait", "run", "decoder", "--set", "decoder_path=decoders/subject_1.npz"]
-    volumes:
+    # writes (the rig config's decoder.decoder_path): `python scripts/make_decoder.py
+    # decoders/subject_1.npz` (/rig/decoders in the container, ./decoders under `ait rig up`)
+    command: ["ait", "run", "decoder"]
+    volumes:  # (a service's own volumes replace the shared ones)
+      - ./config:/rig/config:ro
       - ./decoders:/rig/decoders:ro
     healthcheck:
       test: ["CMD", "ait", "health", "decoder", "--timeout-s", "3"]
@@ -114,8 +124,8 @@ services:
   subject:
     <<: *service
     # the simulated BCI user: TASK and its delayed view of the rig to NEURAL_BINS (subject 1: 192
-    # channels, 33 Hz); for subject 2, --set profile=subject_2 here and expected_channels=384 for
-    # the decoder. session_seed=0 is the day `make_decoder.py` calibrates on by default
+    # channels, 33 Hz); for subject 2, subject.profile: subject_2 and decoder.expected_channels: 384
+    # in the rig config. session_seed=0 is the day `make_decoder.py` calibrates on by default
     command: ["ait", "run", "subject"]
     healthcheck:
       test: ["CMD", "ait", "health", "subject", "--timeout-s", "3"]
@@ -126,12 +136,13 @@ services:
 
   teleop:
     <<: *service
-    # scripted USER_COMMAND instead of the BCI (--set device=keyboard or gamepad for an operator):
+    # scripted USER_COMMAND instead of the BCI (teleop.device: keyboard or gamepad for an operator):
     #   docker compose --profile teleop up --scale subject=0 --scale decoder=0
     #   ait rig up --profile teleop --except subject,decoder
     profiles: [teleop]
-    command: ["ait", "run", "teleop", "--set", "script_path=teleop/reach_and_grasp.yaml"]
-    volumes:
+    command: ["ait", "run", "teleop"]
+    volumes:  # (a service's own volumes replace the shared ones)
+      - ./config:/rig/config:ro
       - ./teleop:/rig/teleop:ro
     healthcheck:
       test: ["CMD", "ait", "health", "teleop", "--timeout-s", "3"]
@@ -157,10 +168,10 @@ services:
 
   trials:
     <<: *service
-    # the experimenter: ARAT (--set object=cube_25mm|cube_50mm|cube_75mm|cube_100mm|ball_75mm),
-    # --set protocol=box_and_blocks or multi_object; mode=ait|dc only labels TRIAL_EVENT. Its resets
-    # put the arm at the emulator's start pose: the paper starts from neutral (emulator --set
-    # start_pose=neutral). On hardware: --set marks=true, with stdin_open: true, and type the marks
+    # the experimenter (the rig config's trials section): ARAT (object: cube_25mm, cube_50mm,
+    # cube_75mm, cube_100mm or ball_75mm), protocol: box_and_blocks or multi_object; mode: ait|dc only
+    # labels TRIAL_EVENT. Its resets put the arm at the emulator's start pose: the paper starts from
+    # neutral (emulator.start_pose: neutral). On hardware: marks: true, with stdin_open: true
     command: ["ait", "run", "trials"]
     healthcheck:
       test: ["CMD", "ait", "health", "trials", "--timeout-s", "3"]

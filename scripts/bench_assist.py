@@ -18,10 +18,11 @@ import numpy as np
 
 from ait import msgs
 from ait.model_library.objects import load_object
-from ait.runtime import Lockstep
-from services.assist import Assist
-from services.assist.params import AssistParams
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
+from services import load
 
+Assist = load("assist")
 N_OBJECTS = 10
 OBJECT_TYPE = "soda_can"  # 8 grasps: from every 45 degrees round it
 COMMAND_PERIOD_S = 0.02
@@ -62,8 +63,8 @@ def wam_state(now: int, t: float) -> msgs.wam_state_t:
 
 def measure(cycles: int) -> np.ndarray:
     TimedAssist.durations.clear()
-    with Lockstep(seed=1) as sim:
-        sim.add(TimedAssist, AssistParams(mode="ait"))
+    rig = RigConfig(services=(f"{__name__}:TimedAssist",), objects_from="none", seed=1)
+    with compose(rig.updated({"assist": {"mode": "ait"}}, source="bench_assist")) as sim:
         sim.start()
         for i in range(cycles):
             t = i * COMMAND_PERIOD_S

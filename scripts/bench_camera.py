@@ -14,10 +14,11 @@ import time
 import numpy as np
 
 from ait.model_library import load_scene
+from ait.pinhole import Intrinsics
 from ait.robot.description import load_description
 from services.camera.mirror import OPEN_HAND, Mirror, ObjectPose
 from services.camera.noise import DepthNoise, noisy_depth
-from services.camera.optics import Intrinsics, camera2world_from_look_at
+from services.camera.optics import camera2world_from_look_at
 from services.camera.service import IMAGE_SIZES_PX, CameraParams, frame_message
 
 STAGES = ("render", "noise", "encode", "total")

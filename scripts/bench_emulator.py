@@ -22,17 +22,16 @@ import lcm
 import numpy as np
 
 from ait import msgs
-from ait.runtime import Lockstep
-from services.emulator import Emulator
-from services.emulator.service import EmulatorParams
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
 
 AIT = str(Path(sys.executable).with_name("ait"))
-ARAT = EmulatorParams(scene="arat_cube_50mm", start_pose="neutral")
+ARAT = {"emulator": {"scene": "arat_cube_50mm", "start_pose": "neutral"}}
 
 
 def lockstep_steps(steps: int = 5000) -> tuple[np.ndarray, float]:
-    with Lockstep() as sim:
-        sim.add(Emulator, ARAT)
+    rig = RigConfig(services=("emulator",), objects_from="none")
+    with compose(rig.updated(ARAT, source="bench_emulator")) as sim:
         sim.run_for(0.1)
         durations = []
         started = time.perf_counter()

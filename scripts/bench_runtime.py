@@ -25,12 +25,14 @@ import lcm
 import numpy as np
 
 from ait import msgs
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
 
 SCRIPTS = Path(__file__).resolve().parent
 REPO = SCRIPTS.parent
 sys.path.insert(0, str(SCRIPTS))
 
-from bench_services import TRIPS, EmptySchedule  # noqa: E402
+from bench_services import TRIPS  # noqa: E402
 
 AIT = str(Path(sys.executable).with_name("ait"))
 RAW_ECHO = """
@@ -158,10 +160,7 @@ def lateness(seconds: float, load: bool) -> str:
 
 
 def lockstep_speed(virtual_s: float) -> float:
-    from ait.runtime import Lockstep
-
-    with Lockstep() as sim:
-        sim.add(EmptySchedule)
+    with compose(RigConfig(services=("bench_services:EmptySchedule",), objects_from="none")) as sim:
         started = time.perf_counter()
         sim.run_for(virtual_s)
         return virtual_s / (time.perf_counter() - started)

@@ -29,11 +29,11 @@ import lcm
 import numpy as np
 
 from ait import msgs
-from ait.runtime import Lockstep
-from services.emulator import Emulator
-from services.emulator.service import EmulatorParams
-from services.servo import Servo
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
+from services import load
 
+Servo = load("servo")
 TARGET_PERIOD_S = 0.02
 STEP_US = 2000
 IDLE_S = 0.0015  # between real-time steps, the servo waits ~1.5 ms for the next WAM_STATE
@@ -67,10 +67,8 @@ def measure(seconds: float, pause_s: float = 0.0) -> tuple[np.ndarray, list[int]
     """Step durations (ms) and, for every target, the steps until a WAM_COMMAND carried it."""
     TimedServo.pause_s = pause_s
     durations, latencies, pending = TimedServo.durations, [], {}
-    with Lockstep(seed=1) as sim:
-        sim.add(Emulator, EmulatorParams(start_pose="neutral"))
-        sim.add(TimedServo)
-
+    rig = RigConfig(services=("emulator", f"{__name__}:TimedServo"), objects_from="none", seed=1)
+    with compose(rig.updated({"emulator": {"start_pose": "neutral"}}, source="bench_servo")) as sim:
         def on_command(channel, data, now):
             cause = msgs.wam_command_t.decode(data).cause_utime
             if cause in pending:

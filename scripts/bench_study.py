@@ -2,10 +2,10 @@
 """Wall time of one 2-minute ARAT trial in lockstep, with the ground-truth stand-in (sim_objects) and
 with the vision pipeline (camera + perception), and where the time goes, per service.
 
-The rig is composed as ``ait study`` composes it (:func:`ait.study.runner.compose`) with the study's
-recorder on the bus and the ``trials`` service as the experimenter. Per service: its handlers
-(decode, validation, handler) and its periodic tasks; the study's recorder (its tap) apart; "bus
-and lockstep" is the rest.
+The rig is the block's as ``ait study`` runs it (:func:`ait.study.runner.block_rig`, composed by
+:func:`ait.rig.lockstep.compose`) with the study's recorder on the bus and the ``trials`` service as
+the experimenter. Per service: its handlers (decode, validation, handler) and its periodic tasks;
+the study's recorder (its tap) apart; "bus and lockstep" is the rest.
 
 The trial runs until the experimenter ends it (at the latest at its 2-minute limit); the ratio of
 virtual to wall time is the figure to compare with real time, and a full 2-minute trial's wall time
@@ -22,9 +22,9 @@ from dataclasses import replace
 from itertools import product
 from pathlib import Path
 
-from ait.runtime import Lockstep
+from ait.rig.lockstep import compose
 from ait.study.recorder import CHANNEL_REGEX, Recorder
-from ait.study.runner import StudyConfig, compose, decoder_file, trials_service
+from ait.study.runner import StudyConfig, block_rig, decoder_file, study_rig
 
 
 def timed(spent: dict, key: str, fn):
@@ -43,9 +43,8 @@ def one_trial(config: StudyConfig, obj: str, mode: str, seconds: float,
     spent: dict[str, float] = defaultdict(float)
     started = time.perf_counter()
     recorder = Recorder()
-    with Lockstep(seed=config.seed) as sim:
+    with compose(block_rig(config, obj, mode, decoder_path)) as sim:
         sim.tap(CHANNEL_REGEX, timed(spent, "(study recorder)", recorder.on_message))
-        compose(sim, config, obj, mode, decoder_path, trials_service)
         for host in sim.hosts:  # before start(), which queues the timers
             host.deliver = timed(spent, host.name, host.deliver)
             host.timers[:] = [replace(timer, fire=timed(spent, host.name, timer.fire)) for timer in host.timers]
@@ -69,7 +68,9 @@ def main() -> None:
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         for vision, mode in product((False,) if args.skip_vision else (False, True), args.modes.split(",")):
-            config = StudyConfig("arat", 1, (mode,), 1, 0, (args.object,), vision, args.seconds)
+            rig = replace(study_rig(), objects_from="vision") if vision else study_rig()
+            config = StudyConfig("arat", 1, (mode,), trials=1, seed=0, objects=(args.object,),
+                                 time_limit_s=args.seconds, rig=rig)
             decoder_path = decoder_file(config.profile, config.seed, Path(folder))
             set_up_s, run_s, virtual_s, spent = one_trial(config, args.object, mode, args.seconds, decoder_path)
             label = "vision (camera + perception)" if vision else "ground truth (sim_objects)"

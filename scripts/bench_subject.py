@@ -24,11 +24,10 @@ import numpy as np
 
 from ait import msgs
 from ait.bci.population import PROFILES
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
-from ait.runtime import Lockstep
-from services.subject import Subject
-from services.subject.service import SubjectParams
 
 NEUTRAL_RAD = load_description().arm.poses_rad["neutral"]
 
@@ -44,9 +43,15 @@ def arm_in_view(now: int, t_s: float) -> tuple[msgs.wam_state_t, msgs.hand_state
     return arm, hand
 
 
+def subject_alone(profile_name: str) -> RigConfig:
+    """The subject without the rig: what it sees of the arm is what this script publishes."""
+    rig = RigConfig(services=("subject",), objects_from="none", seed=0)
+    return rig.updated({"subject": {"profile": profile_name}}, source="bench_subject")
+
+
 def step_times_ms(profile_name: str, n_bins: int) -> np.ndarray:
-    with Lockstep(seed=0) as sim:
-        subject = sim.add(Subject, SubjectParams(profile=profile_name))
+    with compose(subject_alone(profile_name)) as sim:
+        subject = sim.service("subject")
         sim.start()
         task = msgs.task_t()
         task.action = msgs.task_t.ACTION_REACH
@@ -64,8 +69,7 @@ def step_times_ms(profile_name: str, n_bins: int) -> np.ndarray:
 
 
 def lockstep_rate(profile_name: str, seconds: float) -> tuple[float, float]:
-    with Lockstep(seed=0) as sim:
-        sim.add(Subject, SubjectParams(profile=profile_name))
+    with compose(subject_alone(profile_name)) as sim:
         bins = []
         sim.tap("NEURAL_BINS", lambda channel, data, now: bins.append(now))
         started = time.perf_counter()

@@ -21,33 +21,25 @@ import numpy as np
 from ait import msgs
 from ait.bci.calibration import simulate_calibration
 from ait.bci.population import SUBJECT_1
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
-from ait.runtime import Lockstep
-from services.assist import Assist
-from services.decoder import Decoder
-from services.decoder.service import DecoderParams
-from services.emulator import Emulator
-from services.emulator.service import EmulatorParams
-from services.servo import Servo
-from services.subject import Subject
-from services.subject.phases import Phase
-from services.subject.service import SubjectParams
 
 SESSION = 3
 CUBE = "cube_75mm"
 NEAR_M = 0.05
-HELD = (Phase.LIFT, Phase.TRANSPORT, Phase.HOLD)
+HELD = ("lift", "transport", "hold")  # the subject's phases (their values) while it holds the cube
 
 
 def trial(seed: int, decoder_path: Path, seconds: float, action: int) -> dict:
     description = load_description()
-    with Lockstep(seed=seed) as sim:
-        sim.add(Emulator, EmulatorParams(scene="arat_cube_75mm", start_pose="neutral"))
-        sim.add(Servo)
-        sim.add(Assist)
-        sim.add(Decoder, DecoderParams(decoder_path=str(decoder_path)))
-        subject = sim.add(Subject, SubjectParams(session_seed=SESSION))
+    rig = RigConfig(services=("emulator", "servo", "assist", "subject", "decoder"), objects_from="none", seed=seed)
+    rig = rig.updated({"emulator": {"scene": "arat_cube_75mm", "start_pose": "neutral"},
+                       "subject": {"session_seed": SESSION},
+                       "decoder": {"decoder_path": str(decoder_path)}}, source="subject_direct_control")
+    with compose(rig) as sim:
+        subject = sim.service("subject")
         latest = {}
         for channel in ("WAM_STATE", "SIM_TRUTH"):
             sim.tap(channel, lambda channel, data, now: latest.__setitem__(channel, data))
@@ -56,7 +48,7 @@ def trial(seed: int, decoder_path: Path, seconds: float, action: int) -> dict:
         def on_bin(channel, data, now):
             q = np.array(msgs.wam_state_t.decode(latest["WAM_STATE"]).position)
             cube = next(o for o in msgs.sim_truth_t.decode(latest["SIM_TRUTH"]).objects if o.name == CUBE)
-            samples.append((subject.state.phase, grasp_pose(description, q)[:3, 3], np.array(cube.position)))
+            samples.append((subject.state.phase.value, grasp_pose(description, q)[:3, 3], np.array(cube.position)))
         sim.run_for(0.3)
         sim.tap("NEURAL_BINS", on_bin)
         task = msgs.task_t()
@@ -76,10 +68,10 @@ def trial(seed: int, decoder_path: Path, seconds: float, action: int) -> dict:
             "path_ratio": reach_path / np.linalg.norm(hands[0] - cubes[0]),
             "near_before_held_s": sum(np.linalg.norm(hands[:held] - cubes[:held], axis=1) < NEAR_M) * bin_s,
             "pushed_m": float(np.linalg.norm(cubes[min(held, len(cubes) - 1)][:2] - cubes[0][:2])),
-            "closings": sum(b == Phase.GRASP and a != Phase.GRASP for a, b in changes),
-            "drops": sum(a in HELD and b == Phase.REACH for a, b in changes),
-            "releases": sum(b == Phase.RELEASE and a != Phase.RELEASE for a, b in changes),
-            "final": phases[-1].value}
+            "closings": sum(b == "grasp" and a != "grasp" for a, b in changes),
+            "drops": sum(a in HELD and b == "reach" for a, b in changes),
+            "releases": sum(b == "release" and a != "release" for a, b in changes),
+            "final": phases[-1]}
 
 
 def main() -> None:

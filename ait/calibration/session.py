@@ -70,9 +70,10 @@ class RigCalibration:
 
 
 def calibrate_on_rig(profile: SubjectProfile, seed: int, step1_path: Path,
-                     session: Session = Session()) -> RigCalibration:
+                     session: Session | None = None) -> RigCalibration:
     """Both steps and the held-out block; the step-1 decoder is written to ``step1_path`` for step 2's
     decoder service to load."""
+    session = session or Session()
     block_seeds = iter(np.random.SeedSequence(seed).generate_state(2 + len(session.schedule)).tolist())
     blocks: list[Block] = []
 

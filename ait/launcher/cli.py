@@ -1,14 +1,36 @@
-"""``ait rig up | check``: the rig without Docker, started from the same ``compose.yaml``."""
+"""``ait rig up | config | check``: the rig without Docker, started from the same ``compose.yaml``.
 
+``ait rig up`` gives every service one rig config: the file (``--config``, else ``$AIT_RIG_CONFIG``,
+else ``config/rig.yaml`` beside the compose file) with the ``--set`` overrides applied, checked
+and written out in full by ``ait rig config`` in a process of its own (it imports every service,
+which the launcher, running for hours, need not hold), and named to each service by
+``$AIT_RIG_CONFIG``. Its ``services`` and ``objects_from`` choose which compose services start, as
+compose profiles and ``--only`` / ``--except`` do. Without any config (no file, no overrides) the
+compose file alone decides, and the services run on their defaults.
+"""
+
+import contextlib
+import ctypes
+import dataclasses
+import os
 import signal
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
-from ait.launcher.compose import ComposeError, load_compose
+import yaml
+
+from ait.launcher.compose import ComposeError, ServiceSpec, load_compose
 from ait.launcher.supervisor import Supervisor, exit_status
+from ait.rig.config import CONFIG_ENV, RigConfig, running
+from ait.runtime.cli import add_rig_args
+from ait.runtime.params import ParamError
 from ait.runtime.transport import LcmUnavailable, bus_url, check_bus
 
-REPO_COMPOSE_FILE = Path(__file__).resolve().parents[2] / "compose.yaml"
+REPO = Path(__file__).resolve().parents[2]
+REPO_COMPOSE_FILE = REPO / "compose.yaml"
+DEFAULT_RIG_CONFIG = Path("config") / "rig.yaml"  # beside the compose file
 
 
 def add_parser(subparsers) -> None:
@@ -25,7 +47,15 @@ def add_parser(subparsers) -> None:
                     help="also start the services of this compose profile (repeatable), as docker compose --profile")
     up.add_argument("--grace-s", type=float, default=5.0,
                     help="s each service has to stop after SIGTERM before it is killed (default 5)")
+    add_rig_args(up)
     up.set_defaults(func=up_command)
+
+    config = commands.add_parser("config", help="print the rig config the services of `ait rig up` get: the "
+                                                "file with the overrides applied, checked, every value written")
+    config.add_argument("--file", type=Path, help="compose file whose folder holds config/rig.yaml")
+    add_rig_args(config)
+    config.add_argument("--out", type=Path, help="write it to this file instead of printing it")
+    config.set_defaults(func=config_command)
 
     check = commands.add_parser("check", help="check that LCM carries messages on this host, and say "
                                               "how to fix it when it does not")
@@ -36,18 +66,95 @@ def add_parser(subparsers) -> None:
 def up_command(args) -> int:
     try:
         compose = load_compose(args.file or default_compose_file())
-        specs = compose.select(args.only, args.excluded, args.profiles)
     except ComposeError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    urls = {spec.environment.get("LCM_DEFAULT_URL") for spec in specs}  # None: the launcher's own
-    if not all(bus_works(url) for url in urls):
-        print("error: not starting the rig: its services could not talk to each other", file=sys.stderr)
-        return 1
-    supervisor = Supervisor(specs, cwd=compose.project_dir, grace_s=args.grace_s)
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, lambda *_: supervisor.stop())
-    return exit_status(supervisor.run())
+    with tempfile.TemporaryDirectory(prefix="ait-rig-") as folder:
+        config_path = Path(folder) / "rig.yaml"
+        configured = rig_config_file(args.config, compose.project_dir) is not None or bool(args.overrides)
+        if configured and not write_rig_config(args, compose.path, config_path):
+            return 1
+        try:
+            specs = compose.select(args.only, args.excluded, args.profiles,
+                                   rig_services=rig_services(config_path) if configured else None)
+        except ComposeError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        urls = {spec.environment.get("LCM_DEFAULT_URL") for spec in specs}  # None: the launcher's own
+        if not all(bus_works(url) for url in urls):
+            print("error: not starting the rig: its services could not talk to each other", file=sys.stderr)
+            return 1
+        if configured:
+            specs = [with_rig_config(spec, config_path) for spec in specs]
+        supervisor = Supervisor(specs, cwd=compose.project_dir, grace_s=args.grace_s)
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(signum, lambda *_: supervisor.stop())
+        return exit_status(supervisor.run())
+
+
+def config_command(args) -> int:
+    try:
+        project_dir = (args.file or default_compose_file()).parent
+        with stdout_to_stderr():  # PyBullet prints its build time to stdout as the emulator loads
+            config = RigConfig.load(rig_config_file(args.config, project_dir), args.overrides)
+    except (ComposeError, ParamError) as exc:
+        print(f"ait rig config: {exc}", file=sys.stderr)
+        return 2
+    if args.out:
+        args.out.write_text(config.to_yaml())
+    else:
+        print(config.to_yaml(), end="")
+    return 0
+
+
+@contextlib.contextmanager
+def stdout_to_stderr():
+    """What native code prints to stdout in the meantime goes to stderr."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        ctypes.CDLL(None).fflush(None)
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def rig_config_file(path: Path | None, project_dir: Path) -> Path | None:
+    """``path``, else ``$AIT_RIG_CONFIG`` (from the project's folder, as compose reads it), else the
+    project's config/rig.yaml; None: not even that, the services' defaults."""
+    if path is not None:
+        return path
+    if named := os.environ.get(CONFIG_ENV):
+        return project_dir / named
+    default = project_dir / DEFAULT_RIG_CONFIG
+    return default if default.is_file() else None
+
+
+def write_rig_config(args, compose_path: Path, out: Path) -> bool:
+    """``ait rig config`` in a process of its own, writing ``out``; prints why when it cannot."""
+    command = [sys.executable, "-m", "ait.cli", "rig", "config", "--file", str(compose_path),
+               "--out", str(out), *(("--config", str(args.config.resolve())) if args.config else ()),
+               *(arg for item in args.overrides for arg in ("--set", item))]
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:  # its last line says why (before it, what importing the services printed)
+        why = result.stderr.strip().splitlines() or [f"ait rig config exited with {result.returncode}"]
+        print(f"error: not starting the rig: {why[-1]}", file=sys.stderr)
+        return False
+    print(f"rig config: {rig_config_file(args.config, compose_path.parent) or 'the defaults'}"
+          + (f" with {len(args.overrides)} override(s)" if args.overrides else ""))
+    return True
+
+
+def rig_services(config_path: Path) -> tuple[str, ...]:
+    """The services a written rig config runs (read as data: the launcher imports no service)."""
+    data = yaml.safe_load(config_path.read_text())
+    return running(data["services"], data["objects_from"])
+
+
+def with_rig_config(spec: ServiceSpec, path: Path) -> ServiceSpec:
+    return dataclasses.replace(spec, environment={**spec.environment, CONFIG_ENV: str(path)})
 
 
 def bus_works(url: str | None) -> bool:

@@ -53,6 +53,11 @@ class ServiceSpec:
     depends_on: tuple[str, ...]
     profiles: tuple[str, ...] = ()  # started only with one of these profiles active (none: always)
 
+    @property
+    def runs(self) -> str | None:
+        """The service an ``ait run NAME`` command runs, else None."""
+        return self.command[2] if self.command[:2] == ("ait", "run") and len(self.command) > 2 else None
+
 
 @dataclass(frozen=True)
 class Compose:
@@ -64,16 +69,24 @@ class Compose:
         """The folder relative paths are taken from, as compose takes them."""
         return self.path.parent
 
-    def select(self, only=(), excluded=(), profiles=()) -> list[ServiceSpec]:
+    def select(self, only=(), excluded=(), profiles=(), rig_services=None) -> list[ServiceSpec]:
         """The services to start, in start order: ``only`` these (all when empty), minus ``excluded``.
-        As with compose, a service with profiles starts when one of them is active or it is named in ``only``."""
+        As with compose, a service with profiles starts when one of them is active or it is named in
+        ``only``; given the ``rig_services`` of a rig config, a service that runs a rig service starts
+        when the config names it or one of its profiles is active."""
         unknown = sorted((set(only) | set(excluded)) - set(self.services))
         if unknown:
             raise ComposeError(f"{self.path}: no service named {', '.join(unknown)}; "
                                f"services: {', '.join(self.services)}")
+
+        def by_default(spec: ServiceSpec) -> bool:
+            active = bool(set(spec.profiles) & set(profiles))
+            if rig_services is not None and spec.runs is not None:
+                return spec.runs in rig_services or active
+            return not spec.profiles or active
+
         selected = [spec for name, spec in self.services.items()
-                    if (name in only or not only and (not spec.profiles or set(spec.profiles) & set(profiles)))
-                    and name not in excluded]
+                    if (name in only or not only and by_default(spec)) and name not in excluded]
         if not selected:
             raise ComposeError(f"{self.path}: no service left to start")
         return selected

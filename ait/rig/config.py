@@ -42,7 +42,8 @@ class RigConfig:
     services: tuple[str, ...] = DEFAULT_SERVICES
     objects_from: str = "vision"  # one of OBJECT_SOURCES
     seed: int = 0
-    # by service name (the one its heartbeat gives): its parameters; the defaults for every one that runs
+    # by service name (the one its heartbeat gives): the parameters of every service that runs, and of
+    # those that do not where they are not the defaults (a file's section for another command's rig)
     params: dict[str, object] = field(default_factory=dict)
 
     def __post_init__(self):
@@ -52,19 +53,17 @@ class RigConfig:
         if clash := [name for name in self.services if name in others]:
             raise ParamError(f"{', '.join(clash)} gives OBJECTS: choose it with objects_from, not here "
                              f"(objects_from is {self.objects_from})", "services")
-        params = dict(self.params)
-        for service_cls in self.classes:
-            params.setdefault(service_cls.name, service_cls.Params())
-        for name, values in params.items():
+        running = {cls.name: cls.Params() for cls in self.classes}
+        for name, values in self.params.items():
             if not isinstance(values, expected := self._class_of(name).Params):
                 raise ParamError(f"expected {expected.__name__}, got {type(values).__name__}", name)
+        params = {**running, **{name: values for name, values in self.params.items()
+                                if name in running or values != type(values)()}}
         object.__setattr__(self, "params", params)
 
     @property
     def names(self) -> tuple[str, ...]:
-        """Every service that runs: the registered ones in the rig's start order, then the others."""
-        wanted = dict.fromkeys((*self.services, *OBJECT_SOURCES[self.objects_from]))
-        return (*(name for name in NAMES if name in wanted), *(name for name in wanted if name not in NAMES))
+        return running(self.services, self.objects_from)
 
     @property
     def classes(self) -> tuple[type, ...]:
@@ -115,7 +114,21 @@ class RigConfig:
                 **{name: as_mapping(values) for name, values in self.params.items()}}
 
     def to_yaml(self) -> str:
-        return yaml.safe_dump(self.as_mapping(), sort_keys=False)
+        return yaml.dump(self.as_mapping(), Dumper=_Dumper, sort_keys=False)
+
+
+class _Dumper(yaml.SafeDumper):
+    """Lists (corners, gains, service names) on one line, sections as blocks."""
+
+
+_Dumper.add_representer(list, lambda dumper, data: dumper.represent_sequence("tag:yaml.org,2002:seq", data,
+                                                                             flow_style=True))
+
+
+def running(services: Sequence[str], objects_from: str) -> tuple[str, ...]:
+    """Every service that runs: the registered ones in the rig's start order, then the others."""
+    wanted = dict.fromkeys((*services, *OBJECT_SOURCES[objects_from]))
+    return (*(name for name in NAMES if name in wanted), *(name for name in wanted if name not in NAMES))
 
 
 def rig_seed(data: Mapping, source: str) -> int | None:

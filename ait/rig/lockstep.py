@@ -5,13 +5,12 @@ from pathlib import Path
 
 from ait.rig.config import RigConfig
 from ait.runtime.lockstep import DEFAULT_START_UTIME, Lockstep
-from services import load
 
 
 def compose(config: RigConfig, *, start_utime: int = DEFAULT_START_UTIME, record: Path | None = None) -> Lockstep:
     """The config's services on one virtual clock, each with its parameters, on the config's seed;
     not yet started (tap it or publish to it first)."""
     sim = Lockstep(seed=config.seed, start_utime=start_utime, record=record)
-    for name in config.names:
-        sim.add(load(name), config.params_of(name))
+    for service_cls in config.classes:
+        sim.add(service_cls, config.params_of(service_cls.name))
     return sim

@@ -105,6 +105,9 @@ class ServiceHost:
             self.state = msgs.heartbeat_t.STATE_RUNNING
 
     def stop(self, now: int) -> None:
+        """Stops a started service; one never started (a rig closed before it ran) has nothing to stop."""
+        if self._started_us is None:
+            return
         self.state, self.detail = msgs.heartbeat_t.STATE_STOPPING, ""
         self._guarded(("stop",), now, self.service.stop, now)
         self.heartbeat(now)

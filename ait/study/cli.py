@@ -5,10 +5,13 @@ to a running rig instead. Writes records.jsonl / records.csv, summary.md (the pa
 and trajectories_OBJECT.png to ``--out``, and prints the table.
 """
 
+import dataclasses
 import logging
 import sys
 from pathlib import Path
 
+from ait.runtime.cli import add_rig_args
+from ait.runtime.params import ParamError
 from ait.study.progress import Progress
 from ait.study.protocols import PROTOCOLS
 
@@ -22,8 +25,8 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--subject", type=int, choices=(1, 2), default=1, help="profile subject_1 or subject_2")
     parser.add_argument("--modes", default="ait,dc", help="assist modes, in order (default ait,dc)")
     parser.add_argument("--trials", type=int, default=3, help="per object and mode (default 3, as the paper)")
-    parser.add_argument("--seed", type=int, default=0, help="the session: subject's day, decoder calibration "
-                                                            "and every block's randomness (default 0)")
+    parser.add_argument("--seed", type=int, help="the session: subject's day, decoder calibration and every "
+                                                 "block's randomness (default: the config's seed, else 0)")
     parser.add_argument("--objects", help="comma-separated scene instances (default: all of the protocol's)")
     parser.add_argument("--vision", action="store_true", help="camera + perception instead of the ground-truth "
                                                               "stand-in sim_objects")
@@ -37,12 +40,13 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--out", type=Path,
                         help="folder for the results (default results/PROTOCOL-sN-seedS, git-ignored)")
     parser.add_argument("--time-limit-s", type=float, help="per trial (default: the trials service's)")
+    add_rig_args(parser)
     parser.set_defaults(func=study_command)
 
 
 def study_command(args) -> int:
     from ait.study.files import write_study
-    from ait.study.runner import StudyConfig, run_study
+    from ait.study.runner import run_study
     from ait.study.tables import summary_table
 
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(message)s")
@@ -59,24 +63,42 @@ def study_command(args) -> int:
         print("ait study --realtime: give one mode (--modes ait or dc), the one the rig's assist runs in",
               file=sys.stderr)
         return 2
-    config = StudyConfig(args.protocol, args.subject, modes, args.trials, args.seed, objects, args.vision,
-                         args.time_limit_s)
-    out = args.out or Path("results") / f"{args.protocol}-s{args.subject}-seed{args.seed}"
+    try:
+        config = _study_config(args, modes, objects)
+    except ParamError as error:
+        print(f"ait study: {error}", file=sys.stderr)
+        return 2
+    out = args.out or Path("results") / f"{args.protocol}-s{args.subject}-seed{config.seed}"
     progress = Progress(args.trials * len(modes) * len(config.object_names))
     try:
         result = (_realtime(config, args, progress) if args.realtime else
                   run_study(config, out, on_progress=progress.update, decoder_path=args.decoder))
-    except RuntimeError as error:
+    except (RuntimeError, ParamError) as error:
         progress.close()
         print(f"ait study: {error}", file=sys.stderr)
         return 2
     progress.close()
-    title = (f"{args.protocol}, subject {args.subject}, seed {args.seed}, "
-             f"{'vision' if args.vision else 'ground-truth objects'}{', real time' if args.realtime else ''}")
-    paths = write_study(result, out, title)
+    vision = config.rig.objects_from == "vision"
+    title = (f"{args.protocol}, subject {args.subject}, seed {config.seed}, "
+             f"{'vision' if vision else 'ground-truth objects'}{', real time' if args.realtime else ''}")
+    paths = write_study(result, out, title, config.rig)
     print(summary_table(result.records), end="")
     print(f"results in {out}: {', '.join(path.name for path in paths)}")
     return 0
+
+
+def _study_config(args, modes: tuple[str, ...], objects: tuple[str, ...]):
+    """The study of the command line: its rig from --config and --set over the study's defaults, the
+    seed from --seed, else the config's."""
+    from ait.rig.config import RigConfig
+    from ait.study.runner import StudyConfig, study_rig
+
+    rig = RigConfig.load(args.config, args.overrides, study_rig())
+    if args.vision:
+        rig = rig.updated({"objects_from": "vision"}, "--vision")
+    seed = rig.seed if args.seed is None else args.seed
+    return StudyConfig(args.protocol, args.subject, modes, args.trials, seed, objects, args.time_limit_s,
+                       dataclasses.replace(rig, seed=seed))
 
 
 def _realtime(config, args, progress: Progress):

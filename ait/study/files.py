@@ -1,10 +1,12 @@
 """What a study leaves in its folder: the records (JSON lines and CSV), the summary table
-(Markdown) and the top-down paths per object (PNG)."""
+(Markdown), the top-down paths per object (PNG) and the rig config every block was built on (YAML,
+which ``ait study --config`` takes back)."""
 
 import csv
 import json
 from pathlib import Path
 
+from ait.rig.config import RigConfig
 from ait.study.plots import plot_trajectories
 from ait.study.runner import StudyResult
 from ait.study.tables import summary_table
@@ -22,9 +24,12 @@ def write_records(records: list[dict], folder: Path) -> list[Path]:
     return [jsonl, table]
 
 
-def write_study(result: StudyResult, folder: Path, title: str) -> list[Path]:
+def write_study(result: StudyResult, folder: Path, title: str, rig: RigConfig) -> list[Path]:
     """Every file of the study; the table is also what the command prints."""
     paths = write_records(result.records, folder)
+    config = folder / "rig.yaml"
+    config.write_text(rig.to_yaml())
+    paths.append(config)
     summary = folder / "summary.md"
     summary.write_text(f"# {title}\n\n{summary_table(result.records)}")
     paths.append(summary)

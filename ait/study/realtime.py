@@ -14,7 +14,7 @@ import time
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm
 from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
-from ait.study.runner import DEFAULT_TIME_LIMIT_S, SLACK_PER_TRIAL_S, StudyConfig, assist_params, scored
+from ait.study.runner import DEFAULT_TIME_LIMIT_S, SLACK_PER_TRIAL_S, StudyConfig, block_rig, scored
 
 
 def trials_command(config: StudyConfig, obj: str, mode: str, url: str | None = None) -> list[str]:
@@ -34,7 +34,7 @@ def run_realtime_block(config: StudyConfig, obj: str, mode: str, url: str | None
     recorder = Recorder()
     lc.subscribe(CHANNEL_REGEX, lambda channel, data: recorder.on_message(channel, data, wall_utime()))
     command = trials_command(config, obj, mode, url)
-    assist = assist_params(config.protocol, obj, mode)
+    assist = block_rig(config, obj, mode).params_of("assist")
     print(f"study: the rig's emulator must start at the neutral pose (--set start_pose=neutral) and its assist "
           f"run as `ait run assist --set mode={mode} --set release_area_lower_m={list(assist.release_area_lower_m)} "
           f"--set release_area_upper_m={list(assist.release_area_upper_m)}`; "

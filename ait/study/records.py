@@ -14,7 +14,7 @@ import numpy as np
 from scipy.signal import find_peaks
 
 from ait import msgs
-from services.trials.scoring import summarize
+from ait.trial_summary import summarize
 
 EVENT_NAMES = {getattr(msgs.trial_event_t, name): name.removeprefix("EVENT_")
                for name in dir(msgs.trial_event_t) if name.startswith("EVENT_")}

@@ -16,9 +16,10 @@ import pybullet
 
 from ait.model_library import ModelLibraryError, load_object
 from ait.model_library import pybullet_builder as builder
+from ait.pinhole import Intrinsics
 from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
 from ait.robot.pybullet_robot import load_robot
-from services.camera.optics import Intrinsics, depth_from_buffer, opengl_projection_matrix, opengl_view_matrix
+from services.camera.optics import depth_from_buffer, opengl_projection_matrix, opengl_view_matrix
 
 
 class ObjectPose(NamedTuple):

@@ -5,26 +5,10 @@ Frames: the camera (optical) frame has x right, y down, z forward along the opti
 ``camera2world`` maps it to the world frame (WAM base, z up).
 """
 
-import math
-from dataclasses import dataclass
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class Intrinsics:
-    width: int
-    height: int
-    fx: float
-    fy: float
-    cx: float
-    cy: float
-
-    @classmethod
-    def from_fov(cls, width: int, height: int, vertical_fov_rad: float) -> "Intrinsics":
-        """Square pixels, principal point at the image centre."""
-        f = (height / 2) / math.tan(vertical_fov_rad / 2)
-        return cls(width, height, f, f, (width - 1) / 2, (height - 1) / 2)
+from ait.pinhole import Intrinsics
 
 
 def camera2world_from_look_at(position: np.ndarray, target: np.ndarray,

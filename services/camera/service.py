@@ -14,10 +14,11 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ait import msgs
+from ait.pinhole import Intrinsics
 from ait.runtime import Input, Periodic, Service, param
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
 from services.camera.noise import DepthNoise, noisy_depth
-from services.camera.optics import Intrinsics, camera2world_from_look_at
+from services.camera.optics import camera2world_from_look_at
 
 IMAGE_SIZES_PX = ((320, 240), (640, 480))  # a Kinect's two depth modes
 DEPTH_SCALE_M = 0.001  # depth in mm, as a Kinect reports it

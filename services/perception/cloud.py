@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from services.camera.optics import Intrinsics
+from ait.pinhole import Intrinsics
 
 UNIT_QUATERNION_TOLERANCE = 1e-3  # the message carries doubles: a larger error is a broken sender
 

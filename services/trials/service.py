@@ -32,6 +32,7 @@ from ait import msgs
 from ait.model_library import Placement, scene_names
 from ait.robot.grip import fingers_touching
 from ait.runtime import Input, ParamError, Periodic, Service, Trouble, param
+from ait.trial_summary import TERMINAL, TrialSummary, summarize
 from services.trials.marks import HELP, LineReader, mark_from_line
 from services.trials.protocols import (
     ARAT_OBJECTS,
@@ -42,7 +43,7 @@ from services.trials.protocols import (
     near_side,
     plan_trial,
 )
-from services.trials.scoring import EVENT_NAMES, TERMINAL, Event, Rules, Scorer, Seen, TrialSummary, summarize
+from services.trials.scoring import EVENT_NAMES, Event, Rules, Scorer, Seen
 
 E, C, T = msgs.trial_event_t, msgs.sim_control_t, msgs.task_t
 MODES = ("ait", "dc")

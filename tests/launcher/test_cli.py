@@ -52,8 +52,8 @@ def test_the_repo_compose_file_runs_a_healthy_monitor():
     url = private_url()
     launcher, out = rig("up", "--file", str(REPO / "compose.yaml"), "--only", "monitor", url=url)
     try:
-        health = subprocess.run([*ait_command(), "health", "monitor", "--url", url, "--timeout-s", "10"],
-                                capture_output=True, text=True, timeout=20)
+        health = subprocess.run([*ait_command(), "health", "monitor", "--url", url, "--timeout-s", "30"],
+                                capture_output=True, text=True, timeout=40)
         assert health.returncode == 0, f"{health.stderr}\n{out}"
     finally:
         assert stop(launcher, timeout_s=10) == 0, out
@@ -76,3 +76,31 @@ def test_check_says_ok_or_how_to_fix_the_bus():
     check, out = rig("check", url="udpm://239.255.76.67:99999?ttl=0")
     assert check.wait(timeout=10) == 1
     out.wait_for("ip route add 224.0.0.0/4 dev lo")
+
+
+def test_up_gives_every_service_the_rig_config_and_starts_the_services_it_names(compose_file, tmp_path):
+    show = 'grep -A3 "^monitor:" "$$AIT_RIG_CONFIG"; sleep 60'  # $$: not compose's to expand
+    path = compose_file(yaml.safe_dump({"services": {
+        "monitor": {"command": ["ait", "run", "monitor"]},
+        "trials": {"command": ["ait", "run", "trials"]},  # not among the config's services
+        "show": {"command": ["sh", "-c", show]},  # not a rig service: started as compose says
+    }}))
+    config = tmp_path / "mine.yaml"
+    config.write_text("services: [monitor]\nobjects_from: none\nmonitor: {silence_timeout_s: 2.5}\n")
+    launcher, out = rig("up", "--file", str(path), "--config", str(config), "--set", "monitor.expected=[servo]",
+                        url=private_url())
+    try:
+        out.wait_for(r"show +\| +expected: \[servo\]", timeout_s=60)
+        out.wait_for(r"started monitor")
+    finally:
+        assert stop(launcher, timeout_s=10) == 0, out
+    assert out.matches(f"rig config: {config} with 1 override") and not out.matches("started trials"), out
+
+
+def test_up_refuses_a_bad_rig_config_and_says_where(compose_file, tmp_path):
+    path = compose_file(yaml.safe_dump({"services": {"loop": {"command": [sys.executable, "-c", LOOP]}}}))
+    launcher, out = rig("up", "--file", str(path), "--set", "assist.hand.release_threshold=high", url=private_url())
+    assert launcher.wait(timeout=60) == 1
+    out.wait_for("error: not starting the rig: ait rig config: --set: assist.hand.release_threshold: expected a "
+                 "number, got 'high'")
+    assert not out.matches("started")

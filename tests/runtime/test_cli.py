@@ -29,3 +29,10 @@ def test_services_lists_channels_tasks_and_parameters(capsys):
     assert "monitor: Watches the heartbeats" in out
     assert "in   HEARTBEAT -> on_heartbeat" in out
     assert "param silence_timeout_s (float; default 3.0)" in out
+
+
+def test_lockstep_runs_the_configs_services_when_it_names_none(tmp_path, capsys):
+    config = tmp_path / "rig.yaml"
+    config.write_text(f"services: [monitor, '{NOISY[0]}']\nobjects_from: none\nmonitor: {{silence_timeout_s: 2}}\n")
+    assert main(["lockstep", "--config", str(config), "--seconds", "1"]) == 0
+    assert f"ran monitor, {NOISY[0]} for 1.0 s" in capsys.readouterr().out

@@ -114,6 +114,20 @@ def test_services_cannot_be_added_after_start():
             sim.add(Ponger)
 
 
+def test_a_rig_closed_before_it_ran_lets_an_error_inside_it_through():
+    with pytest.raises(ValueError, match="the test's own error"), Lockstep() as sim:
+        sim.add(Pinger)
+        raise ValueError("the test's own error")
+
+
+def test_a_service_is_found_by_its_name():
+    with Lockstep() as sim:
+        pinger = sim.add(Pinger)
+        assert sim.service(Pinger.name) is pinger
+        with pytest.raises(KeyError, match="no service 'nope' in this rig"):
+            sim.service("nope")
+
+
 def test_run_until_stops_after_the_step_where_the_condition_holds():
     with Lockstep() as sim:
         probe = sim.add(RateProbe)

@@ -49,6 +49,4 @@ class ScriptedExperimenter(Service):
             self.ctx.publish("TRIAL_EVENT", event)
 
 
-def scripted(protocol, obj, mode, trials, time_limit_s):
-    """An experimenter factory for :func:`ait.study.runner.run_study`."""
-    return ScriptedExperimenter, ScriptedParams(protocol=protocol, object=obj, mode=mode, trials=trials)
+SCRIPTED = f"{__name__}:ScriptedExperimenter"  # for a study's rig config: a service by module:Class

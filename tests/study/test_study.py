@@ -6,21 +6,26 @@ value; the trials service, once registered, runs a short real study through ``ai
 
 import csv
 import json
+from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
 from ait.cli import main
+from ait.rig.config import RigConfig
+from ait.runtime.params import ParamError
 from ait.study.files import write_study
-from ait.study.runner import StudyConfig, run_study
-from tests.study.scripted import DESTINATION_M, scripted
+from ait.study.runner import StudyConfig, block_rig, block_seed, run_study, study_rig
+from tests.study.scripted import DESTINATION_M, SCRIPTED
 
-CONFIG = StudyConfig("arat", 1, ("dc",), trials=1, seed=4, objects=("cube_50mm",))
+CONFIG = StudyConfig("arat", 1, ("dc",), trials=1, seed=4, objects=("cube_50mm",), rig=study_rig(SCRIPTED),
+                     experimenter=SCRIPTED)
 
 
 @pytest.fixture(scope="module")
 def scripted_study(tmp_path_factory):
     folder = tmp_path_factory.mktemp("study")
-    return run_study(CONFIG, folder, experimenter=scripted), folder
+    return run_study(CONFIG, folder), folder
 
 
 def test_a_block_is_scored_from_the_experimenters_events_and_the_arms_path(scripted_study):
@@ -37,15 +42,16 @@ def test_a_block_is_scored_from_the_experimenters_events_and_the_arms_path(scrip
 
 
 def test_the_same_seed_gives_the_same_records(scripted_study, tmp_path):
-    again = run_study(CONFIG, tmp_path, experimenter=scripted)
+    again = run_study(CONFIG, tmp_path)
     assert again.records == scripted_study[0].records
 
 
 def test_the_study_folder_holds_records_table_and_plot(scripted_study):
     result, folder = scripted_study
-    paths = write_study(result, folder, "test")
-    assert {path.name for path in paths} == {"records.jsonl", "records.csv", "summary.md",
+    paths = write_study(result, folder, "test", CONFIG.rig)
+    assert {path.name for path in paths} == {"records.jsonl", "records.csv", "summary.md", "rig.yaml",
                                              "trajectories_cube_50mm.png"}
+    assert RigConfig.load(folder / "rig.yaml") == CONFIG.rig, "the rig config comes back from its file"
     assert [json.loads(line) for line in (folder / "records.jsonl").read_text().splitlines()] == result.records
     with (folder / "records.csv").open() as stream:
         assert [row["completion_s"] for row in csv.DictReader(stream)] == ["4.0"]
@@ -84,3 +90,28 @@ def test_realtime_takes_one_mode_and_starts_the_trials_service_with_the_blocks_p
     assert trials_command(config, "block", "dc") == [
         "ait", "run", "trials", "--set", "protocol=box_and_blocks", "--set", "object=block", "--set", "mode=dc",
         "--set", "trials=2", "--set", "time_limit_s=60"]
+
+
+def test_a_block_is_the_studys_rig_with_the_blocks_parameters_over_it():
+    rig = RigConfig.load(None, ["assist.alpha_min=0.3", "assist.mode=dc", "servo.deadman_timeout_s=0.2"], study_rig())
+    config = StudyConfig("arat", 2, ("ait",), trials=2, seed=5, objects=("cube_25mm",), rig=rig)
+    block = block_rig(config, "cube_25mm", "ait", Path("decoder.npz"))
+    assist = block.params_of("assist")
+    assert (assist.alpha_min, assist.mode) == (0.3, "ait"), "the config's parameters, the block's mode"
+    assert assist.release_area_m is not None and block.params_of("servo").deadman_timeout_s == 0.2
+    assert (block.params_of("subject").profile, block.params_of("decoder").expected_channels) == ("subject_2", 384)
+    assert block.params_of("trials").object == "cube_25mm" and block.seed == block_seed(5, "arat", "cube_25mm", "ait")
+
+
+def test_a_study_needs_its_experimenter_and_the_bci_in_the_rig():
+    with pytest.raises(ParamError, match="services: a study runs .*; the rig lacks subject, decoder"):
+        StudyConfig("arat", 1, rig=replace(study_rig(), services=("emulator", "servo", "assist", "trials")))
+
+
+def test_the_command_refuses_a_bad_parameter_with_where_it_came_from_and_its_key(capsys, tmp_path):
+    assert main(["study", "arat", "--set", "assist.alpha_min=2"]) == 2
+    assert "ait study: --set: assist.alpha_min: must be in (0, 1), not 2.0" in capsys.readouterr().err
+    config = tmp_path / "rig.yaml"
+    config.write_text("assist:\n  hand: {squeez: 1}\n")
+    assert main(["study", "arat", "--config", str(config)]) == 2
+    assert f"ait study: {config}: assist.hand.squeez: unknown parameter of HandAssistParams" in capsys.readouterr().err

@@ -9,9 +9,10 @@ import pytest
 
 from ait.model_library import IDENTITY
 from ait.model_library.pybullet_builder import object_pose
+from ait.pinhole import Intrinsics
 from ait.robot.links import ARM_JOINTS, INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
-from services.camera.optics import Intrinsics, camera2world_from_look_at
+from services.camera.optics import camera2world_from_look_at
 from tests.services.camera.conftest import NEUTRAL_RAD
 
 TABLE = ObjectPose("table", "table", (0.6, -0.25, -0.02), IDENTITY)

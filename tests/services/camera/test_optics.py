@@ -8,8 +8,8 @@ import pybullet
 import pytest
 from pybullet_utils.bullet_client import BulletClient
 
+from ait.pinhole import Intrinsics
 from services.camera.optics import (
-    Intrinsics,
     camera2world_from_look_at,
     depth_from_buffer,
     opengl_projection_matrix,
@@ -27,12 +27,6 @@ def test_look_at_gives_an_optical_frame_with_rows_running_down():
     np.testing.assert_allclose(pose[:3, 0], [0, -1, 0])  # x right (looking along +x, right is -y)
     with pytest.raises(ValueError, match="straight along world_up"):
         camera2world_from_look_at(np.zeros(3), np.array([0.0, 0.0, 1.0]))
-
-
-def test_intrinsics_from_the_field_of_view():
-    k = Intrinsics.from_fov(320, 240, math.radians(45))
-    assert k.fy == pytest.approx(120 / math.tan(math.radians(22.5)))
-    assert (k.cx, k.cy) == (159.5, 119.5)
 
 
 def _render(client, intrinsics, camera2world):

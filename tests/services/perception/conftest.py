@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 
 from ait.model_library import IDENTITY, load_scene
+from ait.pinhole import Intrinsics
 from ait.robot.description import load_description
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
 from services.camera.noise import DepthNoise, noisy_depth
-from services.camera.optics import Intrinsics, camera2world_from_look_at
+from services.camera.optics import camera2world_from_look_at
 from services.camera.service import CameraParams
 from services.perception.cloud import DepthFrame
 from services.perception.self_filter import RobotFilter, robot_joint_angles

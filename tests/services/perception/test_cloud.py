@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from services.camera.optics import Intrinsics
+from ait.pinhole import Intrinsics
 from services.camera.service import frame_message
 from services.perception.cloud import BadFrame, decode_frame, points_from_depth
 from tests.services.perception.conftest import TABLE, joint_angles

@@ -5,7 +5,7 @@ without the hand seen."""
 import numpy as np
 import pytest
 
-from services.camera.optics import Intrinsics
+from ait.pinhole import Intrinsics
 from services.perception.cloud import DepthFrame
 from services.perception.occlusion import seen_in
 from tests.fixtures.ik import grasp_ik, palm_down_at

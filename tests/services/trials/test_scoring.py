@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from ait import msgs
-from services.trials.scoring import Region, Rules, Scorer, Seen, summarize
+from ait.trial_summary import summarize
+from services.trials.scoring import Region, Rules, Scorer, Seen
 
 E = msgs.trial_event_t
 DT = 0.02  # SIM_TRUTH's 50 Hz

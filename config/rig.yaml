@@ -1,0 +1,20 @@
+# The default rig: the services that `ait rig up` starts, and the parameters in which it differs
+# from each service's defaults (`ait services` lists them all, with their defaults and units).
+#
+# Every real-time service reads its own section of the rig config named by $AIT_RIG_CONFIG (this
+# file unless told otherwise); `ait rig up --config FILE --set service.key=value` gives them another
+# one, and `ait rig config` prints the one they would get, every value written out. `ait study`,
+# `ait lockstep` and `ait calibrate` read the same format.
+
+seed: 0                 # each service's random stream derives from it, as in a lockstep rig
+objects_from: vision    # OBJECTS from the camera and perception; ground_truth: the sim_objects stand-in
+services: [emulator, servo, assist, subject, decoder, trials, monitor]
+
+assist:
+  mode: ait             # autonomy infused teleoperation; dc: the user's velocities as they are
+decoder:
+  # written by calibration: `python scripts/make_decoder.py decoders/subject_1.npz` (`./scripts/rig`
+  # does it); for subject 2, also expected_channels: 384 and the subject's profile: subject_2
+  decoder_path: decoders/subject_1.npz
+teleop:
+  script_path: teleop/reach_and_grasp.yaml   # for `--profile teleop`; device: keyboard or gamepad
