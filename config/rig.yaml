@@ -16,5 +16,7 @@ decoder:
   # written by calibration: `python scripts/make_decoder.py decoders/subject_1.npz` (`./scripts/rig`
   # does it); for subject 2, also expected_channels: 384 and the subject's profile: subject_2
   decoder_path: decoders/subject_1.npz
+trials:
+  mode: ait             # the label of its TRIAL_EVENTs: the mode the assist runs in
 teleop:
   script_path: teleop/reach_and_grasp.yaml   # for `--profile teleop`; device: keyboard or gamepad

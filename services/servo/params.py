@@ -29,17 +29,14 @@ class ServoParams:
     workspace_return_per_s: float = param(5.0, "speed back into the box per m outside it")
     refuse_outside_m: float = param(0.05, "a pose target farther than this outside the box is refused")
     joint_margin_rad: float = param(0.08, "the reference stops this far inside the joint position limits")
-    velocity_fractions: Joints = param(
-        (0.8, 0.8, 0.8, 0.8, 0.5, 0.5, 0.5),
-        "joint speeds are scaled to stay below these shares of the hardware limits; the wrist's light "
-        "links overshoot their reference most, by up to a quarter at speed")
+    velocity_fractions: Joints = param((0.8, 0.8, 0.8, 0.8, 0.5, 0.5, 0.5),
+                                       "joint speeds stay below these shares of the hardware limits (the "
+                                       "wrist's light links overshoot their reference most)")
     acceleration_limits_rad_s2: Joints = param((2.0, 2.0, 4.0, 4.0, 8.0, 8.0, 8.0), "joint acceleration limits")
     # joint control
-    velocity_gains_n_m_s: Joints = param(
-        (25.0, 40.0, 10.0, 12.0, 0.25, 0.5, 0.15),
-        "P of the joint-velocity loop; J5 + J7 stay below inertia / period of their light mode at J6 = 0 "
-        "(1.4e-3 kg m^2 with the drives' inertia, so 0.69): a finger meeting a 10 cm cube off centre "
-        "spun J7 past its speed limit against the 0.05 set before the drives were modelled")
+    velocity_gains_n_m_s: Joints = param((25.0, 40.0, 10.0, 12.0, 0.25, 0.5, 0.15),
+                                         "P of the joint-velocity loop (J5 + J7 below inertia / period of "
+                                         "their light mode, 0.69)")
     integral_gains_n_m: Joints = param((150.0, 300.0, 60.0, 100.0, 3.0, 10.0, 1.0),
                                        "I of the joint-velocity loop (N m per rad of reference lead)")
     # compliance and stall
