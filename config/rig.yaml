@@ -10,6 +10,8 @@ seed: 0                 # each service's random stream derives from it, as in a 
 objects_from: vision    # OBJECTS from the camera and perception; ground_truth: the sim_objects stand-in
 services: [emulator, servo, assist, subject, decoder, trials, monitor]
 
+emulator:
+  start_pose: neutral   # where the arm starts, and where the experimenter's resets put it (the paper's)
 assist:
   mode: ait             # autonomy infused teleoperation; dc: the user's velocities as they are
 decoder:

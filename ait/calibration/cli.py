@@ -30,8 +30,8 @@ def add_parser(subparsers) -> None:
     parser = subparsers.add_parser("calibrate", help="two-step decoder calibration on the simulated rig (lockstep)")
     parser.add_argument("--profile", choices=PROFILE_BY_NAME, default="subject_1")
     parser.add_argument("--out", type=Path, required=True, help="decoder file to write (.npz)")
-    parser.add_argument("--seed", type=int, default=0, help="the session (the subject's session_seed) and the "
-                                                            "blocks' randomness (default 0)")
+    parser.add_argument("--seed", type=int, help="the session (the subject's session_seed) and the blocks' "
+                                                 "randomness (default: the config's seed, else 0)")
     parser.add_argument("--step1-targets", type=int, default=targets["step1_targets"],
                         help=f"observation targets (default {targets['step1_targets']})")
     parser.add_argument("--step2-targets", type=int, default=targets["step2_targets"],
@@ -57,18 +57,19 @@ def calibrate_command(args) -> int:
     except ParamError as error:
         print(f"ait calibrate: {error}", file=sys.stderr)
         return 2
+    seed = rig.seed if args.seed is None else args.seed
     session = Session(step1_targets=args.step1_targets, step2_targets=args.step2_targets,
                       held_out_targets=args.held_out_targets, rig=rig)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     try:
-        result = calibrate_on_rig(profile, args.seed, step1_path(args.out), session)
+        result = calibrate_on_rig(profile, seed, step1_path(args.out), session)
     except ValueError as error:
         print(f"ait calibrate: {error}", file=sys.stderr)
         return 2
     wall_s = time.perf_counter() - started
     result.step2_decoder.save(args.out)
-    document = yaml.safe_dump(report_document(profile, args.seed, result), sort_keys=False)
+    document = yaml.safe_dump(report_document(profile, seed, result), sort_keys=False)
     report_path(args.out).write_text(document)
     virtual_s = sum(block.seconds for block in result.blocks)
     print(document, end="")

@@ -29,9 +29,8 @@ SERVICES = ("emulator", "servo", "subject", "calibration")  # and the decoder in
 
 
 def calibration_rig() -> RigConfig:
-    """Every block's rig: the arm starts from the neutral pose, as after a pause in a session."""
-    return RigConfig(services=SERVICES, objects_from="none").updated({"emulator": {"start_pose": "neutral"}},
-                                                                     "calibration")
+    """Every block's services, before the block's own parameters."""
+    return RigConfig(services=SERVICES, objects_from="none")
 
 
 @dataclass(frozen=True)
@@ -100,6 +99,7 @@ def run_block(profile: SubjectProfile, session_seed: int, lockstep_seed: int, bl
     .lcmlog of everything on the bus; ``rig``: the block's rig (default :func:`calibration_rig`)."""
     rig = rig or calibration_rig()
     values = {"seed": lockstep_seed, "subject": {"profile": profile.name, "session_seed": session_seed},
+              "emulator": {"start_pose": "neutral"},  # as after a pause in a session
               "calibration": dict(block)}
     if decoder_path is not None:
         values.update(services=[*rig.services, "decoder"],

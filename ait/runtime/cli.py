@@ -55,6 +55,8 @@ def add_rig_args(parser) -> None:
 def rig_config(args, base: RigConfig | None = None) -> RigConfig:
     """The rig of a command that names its services (``ait lockstep``, ``ait replay``): those
     named, with the parameters of ``--config`` and ``--set``; without names, the config's."""
+    if not args.services and args.config is None:
+        raise ParamError("name the services to run, or give the rig config whose services run (--config)")
     fixed = ("services", "objects_from") if args.services else ()
     base = base or (RigConfig(services=tuple(args.services), objects_from="none") if args.services else None)
     config = RigConfig.load(args.config, args.overrides, base, fixed)
@@ -69,7 +71,8 @@ def _run(args) -> int:
     try:
         service_cls = load(args.service)
         data = read_yaml(config_path) if config_path else {}
-        params = build_params(service_cls.Params, data.get(service_cls.name), args.overrides, str(config_path))
+        params = build_params(service_cls.Params, data.get(service_cls.name), args.overrides, str(config_path),
+                              service_cls.name)
         seed = args.seed if args.seed is not None else rig_seed(data, str(config_path))
         return run_realtime(service_cls, params, url=args.url, seed=seed)
     except (ParamError, LcmUnavailable, UnknownService) as exc:
@@ -103,7 +106,7 @@ def _services(args) -> int:
         for channel in cls.outputs:
             print(f"  out  {channel}")
         for task in cls.periodic:
-            rate = f"parameter {task.hz}" if isinstance(task.hz, str) else f"{task.hz:g} Hz"
+            rate = f"its parameters' {task.hz}" if isinstance(task.hz, str) else f"{task.hz:g} Hz"
             print(f"  task {task.method} @ {rate}")
         for pname, ptype, default, doc in describe(cls.Params):
             print(f"  param {pname} ({ptype}; default {default!r}): {doc}")

@@ -111,9 +111,14 @@ def with_values(params, values: Mapping | None, source: str):
 
 
 def build_params(params_cls: type, section: Mapping | None = None, overrides: Sequence[str] = (),
-                 source: str = "config"):
-    """A service's parameters: defaults, then its config section, then ``key=value`` overrides."""
-    return with_values(with_values(params_cls(), section, source), nested_overrides(overrides), "--set")
+                 source: str = "config", section_key: str = ""):
+    """A service's parameters: defaults, then its config section (whose keys an error names under
+    ``section_key``, the service's name in a rig config), then ``key=value`` overrides."""
+    try:
+        params = with_values(params_cls(), section, source)
+    except ParamError as exc:
+        raise exc.within(source, section_key) from None
+    return with_values(params, nested_overrides(overrides), "--set")
 
 
 def as_mapping(params) -> dict:

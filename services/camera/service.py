@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from ait import msgs
 from ait.pinhole import Intrinsics
-from ait.runtime import Input, Periodic, Service, param
+from ait.runtime import Input, ParamError, Periodic, Service, param
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
 from services.camera.noise import DepthNoise, noisy_depth
 from services.camera.optics import camera2world_from_look_at
@@ -39,6 +39,19 @@ class CameraParams:
     far_clip_m: float = param(4.0, "nothing farther is rendered")
     depth_noise: bool = param(True, "give the depth a structured-light sensor's noise; off: exact depth")
 
+    def __post_init__(self):
+        if (self.width_px, self.height_px) not in IMAGE_SIZES_PX:
+            sizes = " or ".join(f"{w}x{h}" for w, h in IMAGE_SIZES_PX)
+            raise ParamError(f"{self.width_px}x{self.height_px} is not an image size the camera has; use {sizes}",
+                             "width_px")
+        if not 0 < self.vertical_fov_rad < math.pi:
+            raise ParamError(f"{self.vertical_fov_rad} is not between 0 and pi", "vertical_fov_rad")
+        if not 0 < self.near_clip_m < self.far_clip_m:
+            raise ParamError(f"must satisfy 0 < near_clip_m < far_clip_m, got {self.near_clip_m} and "
+                             f"{self.far_clip_m}", "near_clip_m")
+        if np.allclose(self.camera_position_m, self.look_at_m):
+            raise ParamError("is the camera position itself; the camera would look nowhere", "look_at_m")
+
 
 class Camera(Service):
     """RGB-D camera on the robot's neck: renders the scene the emulator reports at 10 Hz."""
@@ -55,7 +68,6 @@ class Camera(Service):
 
     def start(self, now: int) -> None:
         p = self.params
-        _check(p)
         self.intrinsics = Intrinsics.from_fov(p.width_px, p.height_px, p.vertical_fov_rad)
         self.camera2world = camera2world_from_look_at(np.array(p.camera_position_m), np.array(p.look_at_m))
         self.mirror = Mirror(self.intrinsics, self.camera2world, p.near_clip_m, p.far_clip_m)
@@ -117,18 +129,3 @@ def frame_message(now: int, intrinsics: Intrinsics, camera2world: np.ndarray, de
     frame.color = rgb.tobytes()
     frame.color_size = len(frame.color)
     return frame
-
-
-def _check(p: CameraParams) -> None:
-    """Refuses parameters the camera cannot work with, saying which and why."""
-    sizes = " or ".join(f"{w}x{h}" for w, h in IMAGE_SIZES_PX)
-    if (p.width_px, p.height_px) not in IMAGE_SIZES_PX:
-        raise ValueError(f"camera: width_px x height_px = {p.width_px}x{p.height_px} is not an image size "
-                         f"the camera has; use {sizes}")
-    if not 0 < p.vertical_fov_rad < math.pi:
-        raise ValueError(f"camera: vertical_fov_rad = {p.vertical_fov_rad} is not between 0 and pi")
-    if not 0 < p.near_clip_m < p.far_clip_m:
-        raise ValueError(f"camera: the clip planes must satisfy 0 < near_clip_m < far_clip_m, "
-                         f"got {p.near_clip_m} and {p.far_clip_m}")
-    if np.allclose(p.camera_position_m, p.look_at_m):
-        raise ValueError("camera: look_at_m is the camera position itself; the camera would look nowhere")

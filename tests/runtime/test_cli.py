@@ -36,3 +36,8 @@ def test_lockstep_runs_the_configs_services_when_it_names_none(tmp_path, capsys)
     config.write_text(f"services: [monitor, '{NOISY[0]}']\nobjects_from: none\nmonitor: {{silence_timeout_s: 2}}\n")
     assert main(["lockstep", "--config", str(config), "--seconds", "1"]) == 0
     assert f"ran monitor, {NOISY[0]} for 1.0 s" in capsys.readouterr().out
+
+
+def test_lockstep_wants_services_or_a_config(capsys):
+    assert main(["lockstep", "--seconds", "1"]) == 2
+    assert "name the services to run, or give the rig config" in capsys.readouterr().err

@@ -9,7 +9,7 @@ import pytest
 from ait.model_library import IDENTITY, Placement
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
-from ait.runtime import Lockstep
+from ait.runtime import ParamError
 from ait.runtime.host import ServiceHost
 from ait.validation import validate
 from services.camera import Camera
@@ -163,16 +163,15 @@ def test_an_unknown_object_type_is_logged_once_counted_and_the_rest_is_shown(cam
     assert metrics["objects_refused"] == 0
 
 
-@pytest.mark.parametrize("params, reason", [
-    (CameraParams(width_px=640, height_px=240), "640x240 is not an image size the camera has; use 320x240 or 640x480"),
-    (CameraParams(near_clip_m=5.0), "0 < near_clip_m < far_clip_m"),
-    (CameraParams(look_at_m=CameraParams().camera_position_m), "look_at_m is the camera position"),
+@pytest.mark.parametrize("values, reason", [
+    (dict(width_px=640, height_px=240), "width_px: 640x240 is not an image size the camera has; use 320x240 or "
+                                        "640x480"),
+    (dict(near_clip_m=5.0), "near_clip_m: must satisfy 0 < near_clip_m < far_clip_m"),
+    (dict(look_at_m=CameraParams().camera_position_m), "look_at_m: is the camera position itself"),
 ])
-def test_parameters_the_camera_cannot_work_with_are_refused_at_start(params, reason):
-    sim = Lockstep()
-    sim.add(Camera, params)
-    with pytest.raises(ValueError, match=reason):
-        sim.start()
+def test_parameters_the_camera_cannot_work_with_are_refused(values, reason):
+    with pytest.raises(ParamError, match=reason):
+        CameraParams(**values)
 
 
 def test_in_real_time_the_heartbeat_carries_the_time_each_stage_of_a_frame_took():
