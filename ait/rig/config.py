@@ -53,16 +53,17 @@ class RigConfig:
         if clash := [name for name in self.services if name in others]:
             raise ParamError(f"{', '.join(clash)} gives OBJECTS: choose it with objects_from, not here "
                              f"(objects_from is {self.objects_from})", "services")
-        running = {cls.name: cls.Params() for cls in self.classes}
+        defaults = {cls.name: cls.Params() for cls in self.classes}
         for name, values in self.params.items():
             if not isinstance(values, expected := self._class_of(name).Params):
                 raise ParamError(f"expected {expected.__name__}, got {type(values).__name__}", name)
-        params = {**running, **{name: values for name, values in self.params.items()
-                                if name in running or values != type(values)()}}
+        params = {**defaults, **{name: values for name, values in self.params.items()
+                                 if name in defaults or values != type(values)()}}
         object.__setattr__(self, "params", params)
 
     @property
     def names(self) -> tuple[str, ...]:
+        """Every service that runs, in start order (:func:`running`)."""
         return running(self.services, self.objects_from)
 
     @property
@@ -105,8 +106,8 @@ class RigConfig:
 
     def _class_of(self, name: str) -> type:
         """A registered service, or one of those that run, by its name."""
-        running = {cls.name: cls for cls in self.classes if cls.name not in NAMES}
-        return running[name] if name in running else _service(name, name)
+        unregistered = {cls.name: cls for cls in self.classes if cls.name not in NAMES}
+        return unregistered[name] if name in unregistered else _service(name, name)
 
     def as_mapping(self) -> dict:
         """Every value, as plain YAML data: the rig's keys, then a section per service."""
