@@ -32,13 +32,15 @@ fi
     echo "setup: Python >= 3.11 is needed, $("$python" --version) found (set PYTHON=...)" >&2; exit 1; }
 [ -x "$venv/bin/python" ] || "$python" -m venv "$venv"
 
-# Reinstall only when the project's dependencies changed.
+# Reinstall only when the project's dependencies or packages changed. numba's compiled caches
+# name the module each function was compiled in, so a reinstall (packages may have moved) drops them.
 stamp="$venv/.ait-installed"
 digest="$(sha256sum < "$repo/pyproject.toml" | cut -d' ' -f1)"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$digest" ]; then
     echo "setup: installing the project into $venv"
     "$venv/bin/python" -m pip install -q --upgrade pip
     "$venv/bin/python" -m pip install -q -e "$repo[dev]"
+    find "$repo/ait" "$repo/services" -path '*/__pycache__/*.nb[ic]' -delete
     echo "$digest" > "$stamp"
 fi
 
