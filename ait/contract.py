@@ -14,7 +14,7 @@ from ait import msgs
 class Channel:
     name: str
     type: type
-    rate_hz: float | None  # nominal publication rate; None: on demand
+    rate_hz: float | None  # the rate it is published at (the BCI chain's: subject 2's bins); None: on demand
     doc: str
     simulation_only: bool = False
 
@@ -27,15 +27,15 @@ CHANNELS: dict[str, Channel] = _channels(
     Channel("WAM_STATE", msgs.wam_state_t, 500.0, "joint positions, velocities, torques, safety state"),
     Channel("WAM_COMMAND", msgs.wam_command_t, 500.0, "joint torques (the WAM is torque-controlled)"),
     Channel("WAM_FT", msgs.wam_ft_t, 500.0, "wrist force and torque, sensor frame"),
-    Channel("HAND_STATE", msgs.hand_state_t, 40.0, "spread, inner/outer finger angles, breakaway, pad forces"),
-    Channel("HAND_COMMAND", msgs.hand_command_t, 40.0, "per-motor velocity or position command"),
+    Channel("HAND_STATE", msgs.hand_state_t, 50.0, "spread, inner/outer finger angles, breakaway, pad forces"),
+    Channel("HAND_COMMAND", msgs.hand_command_t, 50.0, "per-motor velocity or position command"),
     Channel("CAMERA_RGBD", msgs.camera_rgbd_t, 10.0, "RGB-D frame with intrinsics and camera pose"),
-    Channel("NEURAL_BINS", msgs.neural_bins_t, 50.0, "threshold crossings per channel, 30 or 20 ms bins"),
-    Channel("USER_COMMAND", msgs.user_command_t, 50.0, "end-effector velocity and grasp velocity from the user"),
-    Channel("OBJECTS", msgs.objects_t, 5.0, "tracked objects: type, pose, score, track id"),
+    Channel("NEURAL_BINS", msgs.neural_bins_t, 50.0, "threshold crossings per channel, 20 or 30 ms bins (50 or 33 Hz)"),
+    Channel("USER_COMMAND", msgs.user_command_t, 50.0, "end-effector and grasp velocity, one per bin (50 or 33 Hz)"),
+    Channel("OBJECTS", msgs.objects_t, 10.0, "tracked objects: type, pose, score, track id; one per camera frame"),
     Channel("SERVO_TARGET", msgs.servo_target_t, 50.0, "desired end-effector motion, hand command, compliance"),
     Channel("ASSIST_STATUS", msgs.assist_status_t, 50.0, "goal probabilities, grasp, progress, alpha, mode"),
-    Channel("SIM_TRUTH", msgs.sim_truth_t, 30.0, "ground-truth object poses and contacts", simulation_only=True),
+    Channel("SIM_TRUTH", msgs.sim_truth_t, 50.0, "ground-truth object poses and contacts", simulation_only=True),
     Channel("SIM_CONTROL", msgs.sim_control_t, None, "reset, spawn, remove or place objects", simulation_only=True),
     Channel("SIM_EVENT", msgs.sim_event_t, None, "answer to each SIM_CONTROL request", simulation_only=True),
     Channel("TASK", msgs.task_t, None, "the experimenter's instruction to the subject"),

@@ -2,9 +2,12 @@
 
 Periodic tasks run on absolute deadlines (start + k * period), so lateness never accumulates; a
 run that starts late is measured, and deadlines that passed entirely while a run was going are
-skipped and counted as overruns rather than fired in a burst. Messages are handled between
-deadlines, on the same thread, so a service never sees two calls at once. SIGINT and SIGTERM stop
-the loop at the next wake-up; the service's ``stop`` runs and a last heartbeat says STOPPING.
+skipped and counted as overruns rather than fired in a burst. Messages are handled on the same
+thread, so a service never sees two calls at once: whatever has arrived is handled before each task
+runs, also when the loop is behind and its tasks run back to back (an emulator step must see the
+command that came during the last one), and as it arrives while the loop waits for a deadline.
+SIGINT and SIGTERM stop the loop at the next wake-up; the service's ``stop`` runs and a last
+heartbeat says STOPPING.
 """
 
 import ctypes
@@ -28,6 +31,8 @@ _TIMER_SLACK_NS = 1_000
 # Linux lets select() wake up to 0.1 % of its timeout late (1 ms for a 1 s wait): waiting in short
 # slices keeps every deadline within a few microseconds of its time.
 _MAX_WAIT_S = 0.005
+# messages handled at most before a task runs: a flood on the bus delays tasks, never starves them
+_MAX_DRAINED = 100
 
 
 def wall_utime() -> int:
@@ -61,17 +66,24 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     heapq.heapify(queue)
     bus_fd = lc.fileno()
     while not stop.requested:
+        _drain(lc, bus_fd)
         due = queue[0]
         wait_s = (due.deadline_ns - time.monotonic_ns()) / 1e9
         if wait_s > 0:
-            ready, _, _ = select.select([bus_fd, stop.fd], [], [], min(wait_s, _MAX_WAIT_S))
-            if bus_fd in ready:
-                lc.handle()  # a message is waiting: this does not block
+            select.select([bus_fd, stop.fd], [], [], min(wait_s, _MAX_WAIT_S))
             continue
         _fire(due)
         heapq.heapreplace(queue, due)
     host.stop(wall_utime())
     return 0
+
+
+def _drain(lc, bus_fd: int) -> None:
+    """Handles the messages waiting on the bus, up to ``_MAX_DRAINED``, without blocking."""
+    for _ in range(_MAX_DRAINED):
+        if not select.select([bus_fd], [], [], 0)[0]:
+            return
+        lc.handle()  # a message is waiting: this does not block
 
 
 def _fire(due: _Due) -> None:

@@ -67,3 +67,20 @@ def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overrun
     assert 2 * slow_runs <= step.overruns <= 2 * (slow_runs + 1)
     assert 0.004 < step.lateness_max_s < 0.015
     assert step.achieved_hz < 95
+
+
+def test_messages_are_handled_between_tasks_that_run_back_to_back():
+    """A loop that is always behind still handles every command before each step: it used to handle
+    messages only while waiting for a deadline, and so never while behind."""
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    behind = start_service("tests.fixtures.services:Behind", url)
+    commander = start_service("tests.fixtures.services:Commander", url)
+    try:
+        assert heartbeats.wait_for(lambda hb: metric(hb.get("behind"), "steps") > 500
+                                   and metric(hb.get("commander"), "sent") > 400, timeout_s=20)
+        received, sent = metric(heartbeats.latest["behind"], "commands"), metric(heartbeats.latest["commander"], "sent")
+        assert heartbeats.latest["behind"].tasks[0].overruns > 0, "the step is behind, as meant"
+    finally:
+        assert [stop(behind), stop(commander)] == [0, 0]
+    assert received >= 0.9 * sent - 200, f"handled {received} of {sent} commands"
