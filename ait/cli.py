@@ -14,6 +14,7 @@ SUBCOMMANDS = (
     "ait.tools.health",     # ait health
     "ait.tools.record",     # ait record (lcm-logger)
     "ait.tools.logs",       # ait log
+    "ait.tools.latency",    # ait latency
     "ait.tools.replay",     # ait replay
     "ait.tools.spy",        # ait spy
     "ait.tools.msggen",     # ait msgs

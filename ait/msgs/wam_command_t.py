@@ -14,11 +14,11 @@ class wam_command_t(object):
     (50 ms) faults the arm.
     """
 
-    __slots__ = ["utime", "cause_utime", "torque", "reset_fault"]
+    __slots__ = ["utime", "cause_utime", "state_utime", "torque", "reset_fault"]
 
-    __typenames__ = ["int64_t", "int64_t", "double", "boolean"]
+    __typenames__ = ["int64_t", "int64_t", "int64_t", "double", "boolean"]
 
-    __dimensions__ = [None, None, [7], None]
+    __dimensions__ = [None, None, None, [7], None]
 
     def __init__(self):
         self.utime = 0
@@ -30,6 +30,12 @@ class wam_command_t(object):
         self.cause_utime = 0
         """
         us, utime of the user input that started this chain (0 if none)
+        LCM Type: int64_t
+        """
+
+        self.state_utime = 0
+        """
+        us, utime of the WAM_STATE these torques were computed from (0 if none)
         LCM Type: int64_t
         """
 
@@ -53,7 +59,7 @@ class wam_command_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qq", self.utime, self.cause_utime))
+        buf.write(struct.pack(">qqq", self.utime, self.cause_utime, self.state_utime))
         buf.write(struct.pack('>7d', *self.torque[:7]))
         buf.write(struct.pack(">b", self.reset_fault))
 
@@ -70,7 +76,7 @@ class wam_command_t(object):
     @staticmethod
     def _decode_one(buf):
         self = wam_command_t()
-        self.utime, self.cause_utime = struct.unpack(">qq", buf.read(16))
+        self.utime, self.cause_utime, self.state_utime = struct.unpack(">qqq", buf.read(24))
         self.torque = struct.unpack('>7d', buf.read(56))
         self.reset_fault = bool(struct.unpack('b', buf.read(1))[0])
         return self
@@ -78,7 +84,7 @@ class wam_command_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if wam_command_t in parents: return 0
-        tmphash = (0xc023dac2cc0e3b77) & 0xffffffffffffffff
+        tmphash = (0x3876aeb36ca65021) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -13,11 +13,11 @@ class wam_state_t(object):
     Joint order J1..J7 (base yaw .. wrist twist), angles as in the DH table of the robot description.
     """
 
-    __slots__ = ["utime", "position", "velocity", "torque", "safety", "safety_reason"]
+    __slots__ = ["utime", "command_utime", "position", "velocity", "torque", "safety", "safety_reason"]
 
-    __typenames__ = ["int64_t", "double", "double", "double", "int8_t", "string"]
+    __typenames__ = ["int64_t", "int64_t", "double", "double", "double", "int8_t", "string"]
 
-    __dimensions__ = [None, [7], [7], [7], None, None]
+    __dimensions__ = [None, None, [7], [7], [7], None, None]
 
     SAFETY_ACTIVE = 0
     """ motors follow WAM_COMMAND torques """
@@ -34,6 +34,13 @@ class wam_state_t(object):
         self.utime = 0
         """
         us, runtime clock, time of the measurement
+        LCM Type: int64_t
+        """
+
+        self.command_utime = 0
+        """
+        us, utime of the WAM_COMMAND whose torques the motors applied in the step that ended at this
+        measurement (0: none yet, or the motors idle or faulted)
         LCM Type: int64_t
         """
 
@@ -75,7 +82,7 @@ class wam_state_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">q", self.utime))
+        buf.write(struct.pack(">qq", self.utime, self.command_utime))
         buf.write(struct.pack('>7d', *self.position[:7]))
         buf.write(struct.pack('>7d', *self.velocity[:7]))
         buf.write(struct.pack('>7d', *self.torque[:7]))
@@ -98,7 +105,7 @@ class wam_state_t(object):
     @staticmethod
     def _decode_one(buf):
         self = wam_state_t()
-        self.utime = struct.unpack(">q", buf.read(8))[0]
+        self.utime, self.command_utime = struct.unpack(">qq", buf.read(16))
         self.position = struct.unpack('>7d', buf.read(56))
         self.velocity = struct.unpack('>7d', buf.read(56))
         self.torque = struct.unpack('>7d', buf.read(56))
@@ -110,7 +117,7 @@ class wam_state_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if wam_state_t in parents: return 0
-        tmphash = (0xa12458c6722818d8) & 0xffffffffffffffff
+        tmphash = (0xc085efab6b8113d) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

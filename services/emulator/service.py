@@ -14,7 +14,7 @@ import numpy as np
 from ait import msgs
 from ait.runtime import Input, Periodic, Service, param
 from services.emulator.hand import BarrettHand, hand_params
-from services.emulator.safety import Safety, SafetyLimits
+from services.emulator.safety import ACTIVE, Safety, SafetyLimits
 from services.emulator.world import SceneError, World
 
 OP_RESET, OP_SPAWN, OP_REMOVE, OP_PLACE = (msgs.sim_control_t.OP_RESET, msgs.sim_control_t.OP_SPAWN,
@@ -61,7 +61,7 @@ class Emulator(Service):
             torque_fault_factor=p.torque_fault_factor, watchdog_s=p.watchdog_s,
             damping_nm_s=p.shorted_damping_factor * limits.torque_nm / limits.velocity_rad_s))
         self.hand = BarrettHand(hand_params(self.world.description.hand))
-        self.commanded = np.zeros(7)
+        self.commanded, self.commanded_utime = np.zeros(7), 0
         self.world.reset(p.scene, p.start_pose)
 
     def stop(self, now: int) -> None:
@@ -73,7 +73,7 @@ class Emulator(Service):
         torque = np.asarray(msg.torque)
         self.safety.on_command(now, torque, msg.reset_fault)
         if not msg.reset_fault:
-            self.commanded = torque
+            self.commanded, self.commanded_utime = torque, msg.utime
 
     def on_hand_command(self, msg: msgs.hand_command_t, now: int) -> None:
         self.hand.command(msg.mode, msg.value, msg.max_effort)
@@ -82,9 +82,10 @@ class Emulator(Service):
         q, qd = self.world.arm_state()
         self.safety.check(now, qd)
         motors = self.safety.motor_output(self.commanded, qd)
+        applied_utime = self.commanded_utime if self.safety.state == ACTIVE else 0
         self.world.step(motors, self.hand)
         q, qd = self.world.arm_state()
-        self.ctx.publish("WAM_STATE", self._wam_state(now, q, qd, motors.torque_nm))
+        self.ctx.publish("WAM_STATE", self._wam_state(now, q, qd, motors.torque_nm, applied_utime))
         self.ctx.publish("WAM_FT", self._wam_ft(now))
 
     def publish_hand(self, now: int, dt: float) -> None:
@@ -128,7 +129,7 @@ class Emulator(Service):
             self.world.reset(msg.scene or self.params.scene, self.params.start_pose)
             self.safety = Safety(self.safety.limits)
             self.hand = BarrettHand(self.hand.params)
-            self.commanded = np.zeros(7)
+            self.commanded, self.commanded_utime = np.zeros(7), 0
         elif msg.op == OP_SPAWN:
             self.world.spawn(msg.name, msg.type, *pose)
         elif msg.op == OP_REMOVE:
@@ -138,9 +139,10 @@ class Emulator(Service):
 
     # --- messages -------------------------------------------------------------------------------------
 
-    def _wam_state(self, now: int, q: np.ndarray, qd: np.ndarray, applied: np.ndarray) -> msgs.wam_state_t:
+    def _wam_state(self, now: int, q: np.ndarray, qd: np.ndarray, applied: np.ndarray,
+                   command_utime: int) -> msgs.wam_state_t:
         state = msgs.wam_state_t()
-        state.utime = now
+        state.utime, state.command_utime = now, command_utime
         state.position, state.velocity, state.torque = q.tolist(), qd.tolist(), applied.tolist()
         state.safety, state.safety_reason = self.safety.state, self.safety.reason
         return state

@@ -106,6 +106,7 @@ class Servo(Service):
         command = msgs.wam_command_t()
         command.utime = now
         command.cause_utime = self.target.cause_utime if self.target else 0
+        command.state_utime = msg.utime
         command.torque = torque.tolist()
         self.ctx.publish("WAM_COMMAND", command)
 
