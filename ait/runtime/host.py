@@ -93,6 +93,7 @@ class ServiceHost:
         ]
         self.subscriptions = [Subscription(i.channel, _queue_length(i)) for i in service_cls.inputs]
         self._started_us = self._last_heartbeat_us = None
+        self._last_cpu_s = time.process_time()
 
     # --- called by runners -----------------------------------------------------------------
 
@@ -156,10 +157,18 @@ class ServiceHost:
         if self.measures_wall_time:  # lockstep heartbeats do not depend on the machine
             for stats in self.handler_stats.values():
                 metrics.update(stats.report())
+            metrics["cpu_share"] = self._cpu_share(interval_s)
         hb.metric_names = list(metrics)
         hb.metric_values = [float(v) for v in metrics.values()]
         hb.num_metrics = len(hb.metric_names)
         self._send(HEARTBEAT_CHANNEL, hb)
+
+    def _cpu_share(self, interval_s: float) -> float:
+        """The process's CPU time over the window, as a share of one core (1.0: a core busy)."""
+        cpu_s = time.process_time()
+        share = (cpu_s - self._last_cpu_s) / interval_s if interval_s > 0 else 0.0
+        self._last_cpu_s = cpu_s
+        return share
 
     # --- used by the service through its context ---------------------------------------------
 

@@ -12,6 +12,7 @@ class Beat:
     utime: int
     state: int
     detail: str
+    cpu_share: float = 0.0  # of one core, over the heartbeat's window (real time only)
 
 
 def problems(beats: dict[str, Beat], now: int, silence_timeout_s: float) -> dict[str, str]:

@@ -2,7 +2,8 @@
 
 It logs each change (a service appears, falls silent, degrades, recovers) once, and reports the
 rig's state in its own heartbeat: DEGRADED with the list of problems, so one healthcheck on the
-monitor covers the rig.
+monitor covers the rig. Its metric ``rig_cpu_share`` adds up the CPU share (of one core) that the
+other services' heartbeats report: the rig's load, watched from one place.
 """
 
 from dataclasses import dataclass
@@ -36,7 +37,8 @@ class Monitor(Service):
             return
         if msg.name not in self.beats:
             self.ctx.log.info("monitor: %s is up (pid %d)", msg.name, msg.pid)
-        self.beats[msg.name] = Beat(now, msg.state, msg.detail)
+        metrics = dict(zip(msg.metric_names, msg.metric_values))
+        self.beats[msg.name] = Beat(now, msg.state, msg.detail, metrics.get("cpu_share", 0.0))
 
     def check(self, now: int, dt: float) -> None:
         found = problems(self.beats, now, self.params.silence_timeout_s)
@@ -47,6 +49,8 @@ class Monitor(Service):
         self.reported = found
         self.ctx.metrics["services"] = len(self.beats)
         self.ctx.metrics["problems"] = len(found)
+        self.ctx.metrics["rig_cpu_share"] = sum(beat.cpu_share for name, beat in self.beats.items()
+                                                if "silent" not in found.get(name, ""))
         if found:
             detail = "; ".join(f"{name} {what}" for name, what in found.items())
             self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, detail)

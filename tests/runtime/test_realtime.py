@@ -79,8 +79,11 @@ def test_messages_are_handled_between_tasks_that_run_back_to_back():
     try:
         assert heartbeats.wait_for(lambda hb: metric(hb.get("behind"), "steps") > 500
                                    and metric(hb.get("commander"), "sent") > 400, timeout_s=20)
-        received, sent = metric(heartbeats.latest["behind"], "commands"), metric(heartbeats.latest["commander"], "sent")
-        assert heartbeats.latest["behind"].tasks[0].overruns > 0, "the step is behind, as meant"
+        behind_beat, commander_beat = heartbeats.latest["behind"], heartbeats.latest["commander"]
+        received, sent = metric(behind_beat, "commands"), metric(commander_beat, "sent")
+        assert behind_beat.tasks[0].overruns > 0, "the step is behind, as meant"
+        assert metric(behind_beat, "cpu_share") > 0.6 and metric(commander_beat, "cpu_share") < 0.3, \
+            "the heartbeat says how much of a core the process took"
     finally:
         assert [stop(behind), stop(commander)] == [0, 0]
     assert received >= 0.9 * sent - 200, f"handled {received} of {sent} commands"

@@ -59,3 +59,18 @@ def test_a_service_that_falls_silent_is_reported():
         sim.run_for(3.5)
     assert states[1] == (RUNNING, "")  # heard 1 s ago
     assert states[2][0] == DEGRADED and states[2][1].startswith("servo silent for 2.0 s")
+
+
+def test_the_rigs_cpu_share_adds_up_what_the_services_that_are_heard_report():
+    with Lockstep() as sim:
+        monitor = sim.add(Monitor, MonitorParams(silence_timeout_s=1.5))
+        sim.start()
+        for name, share in (("servo", 0.25), ("camera", 0.125)):
+            beat = msgs.heartbeat_t()
+            beat.name, beat.state = name, RUNNING
+            beat.metric_names, beat.metric_values, beat.num_metrics = ["cpu_share"], [share], 1
+            sim.publish("HEARTBEAT", beat)
+        sim.run_for(1.0)
+        assert monitor.ctx.metrics["rig_cpu_share"] == 0.375
+        sim.run_for(2.0)
+        assert monitor.ctx.metrics["rig_cpu_share"] == 0.0, "silent services count for nothing"
