@@ -22,6 +22,8 @@ from pathlib import Path
 import yaml
 
 from ait.launcher.compose import ComposeError, ServiceSpec, load_compose
+from ait.launcher.soak import ARAT_OBJECTS
+from ait.launcher.soak import soak as soak_rig
 from ait.launcher.supervisor import Supervisor, exit_status
 from ait.rig.config import CONFIG_ENV, RigConfig, running
 from ait.runtime.cli import add_rig_args
@@ -56,6 +58,18 @@ def add_parser(subparsers) -> None:
     add_rig_args(config)
     config.add_argument("--out", type=Path, help="write it to this file instead of printing it")
     config.set_defaults(func=config_command)
+
+    soak = commands.add_parser("soak", help="run the rig in real time for minutes with the experimenter's ARAT "
+                                            "blocks, and report its rates, latencies, faults, CPU and trials")
+    soak.add_argument("--minutes", type=float, default=10.0, help="how long to measure, after 15 s to settle "
+                                                                  "(default 10)")
+    soak.add_argument("--objects", type=_names, default=ARAT_OBJECTS, metavar="A,B",
+                      help="ARAT objects, one block each, round and round (default: the five)")
+    soak.add_argument("--trials", type=int, default=1, help="trials per block (default 1)")
+    soak.add_argument("--file", type=Path, help="compose file (default: ./compose.yaml, else the repo's)")
+    soak.add_argument("--url", help="LCM URL to listen on (default: $LCM_DEFAULT_URL, else the rig's)")
+    add_rig_args(soak)
+    soak.set_defaults(func=lambda args: soak_rig(args, args.file or default_compose_file()))
 
     check = commands.add_parser("check", help="check that LCM carries messages on this host, and say "
                                               "how to fix it when it does not")

@@ -1,0 +1,232 @@
+"""``ait rig soak``: the rig in real time for minutes, with the experimenter's ARAT blocks, and what
+a lab needs to trust it: WAM_STATE's rate at a listener, the servo's step latency, the emulator's
+lateness and overruns, arm faults by cause, CPU per service, the log's growth, latency per hop and
+the trials' outcomes.
+
+The rig is ``ait rig up`` (its options pass through) without its own experimenter; the soak starts
+``ait run trials`` for one object after another (a block of ``--trials`` each), round the objects
+until the time is up, all on one rig config (``ait rig config``'s). It listens on the rig's bus
+and reads the heartbeats; the whole rig's CPU is every process of the launcher's session.
+"""
+
+import os
+import select
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from collections import Counter, defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ait import msgs
+from ait.runtime.realtime import wall_utime
+from ait.runtime.transport import open_lcm
+from ait.tools.latency import TYPES, Hops, hop_figures, table
+
+ARAT_OBJECTS = ("cube_25mm", "cube_50mm", "cube_75mm", "cube_100mm", "ball_75mm")
+WAM = msgs.wam_state_t
+FAULTS = {WAM.SAFETY_FAULT_VELOCITY: "velocity", WAM.SAFETY_FAULT_TIMEOUT: "watchdog",
+          WAM.SAFETY_FAULT_TORQUE: "torque"}
+ENDINGS = {msgs.trial_event_t.EVENT_SUCCESS: "success", msgs.trial_event_t.EVENT_FAILURE: "failure",
+           msgs.trial_event_t.EVENT_TIMEOUT: "timeout"}
+SETTLE_S = 15.0  # from the launch to the first block: every service up, the templates loaded
+
+
+@dataclass
+class Observed:
+    """What the soak saw on the bus, filled as it listens."""
+
+    states_per_second: Counter = field(default_factory=Counter)  # wall second -> WAM_STATEs
+    hops: Hops = field(default_factory=Hops)
+    faults: Counter = field(default_factory=Counter)  # (kind, first words of the reason) -> count
+    trials: Counter = field(default_factory=Counter)  # (object, ending) -> count
+    cpu_shares: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+    task_windows: dict[tuple[str, str], list] = field(default_factory=lambda: defaultdict(list))
+    _safety: int = WAM.SAFETY_IDLE
+
+    def on_message(self, channel: str, data: bytes, arrival_us: int) -> None:
+        if channel == "WAM_STATE":
+            state = WAM.decode(data)
+            self.states_per_second[arrival_us // 1_000_000] += 1
+            if state.safety in FAULTS and state.safety != self._safety:
+                self.faults[FAULTS[state.safety], _cause(state.safety_reason)] += 1
+            self._safety = state.safety
+            self.hops.add(channel, arrival_us, state)
+        elif channel in TYPES:
+            self.hops.add(channel, arrival_us, TYPES[channel].decode(data))
+        elif channel == "TRIAL_EVENT":
+            event = msgs.trial_event_t.decode(data)
+            if event.event in ENDINGS:
+                self.trials[event.object, ENDINGS[event.event]] += 1
+        elif channel == "HEARTBEAT":
+            beat = msgs.heartbeat_t.decode(data)
+            metrics = dict(zip(beat.metric_names, beat.metric_values))
+            if "cpu_share" in metrics:
+                self.cpu_shares[beat.name].append(metrics["cpu_share"])
+            for task in beat.tasks:
+                self.task_windows[beat.name, task.name].append(task)
+
+    @property
+    def trials_ended(self) -> int:
+        return sum(self.trials.values())
+
+
+def _cause(reason: str) -> str:
+    """A fault's reason without its numbers ("J7 at -2.60 rad/s (limit 2.50)" -> "J7 over speed")."""
+    words = reason.split()
+    if "rad/s" in reason and words:
+        return f"{words[0]} over speed"
+    return " ".join(w for w in words if not any(c.isdigit() for c in w)) or "unknown"
+
+
+def percentiles_ms(values_us, points=(50, 99, 99.9)) -> str:
+    ms = np.asarray(values_us, dtype=float) / 1e3
+    if not len(ms):
+        return "none measured"
+    parts = [f"p{p:g} {np.percentile(ms, p):.2f}" for p in points]
+    return ", ".join([*parts, f"max {ms.max():.2f} ms"]) + f" ({len(ms)})"
+
+
+def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s: float | None) -> str:
+    """The soak's figures, as text."""
+    rates = np.array([n for _, n in sorted(seen.states_per_second.items())[1:-1]])  # whole seconds only
+    lines = [f"soak: {minutes:g} min of the rig in real time, {seen.trials_ended} trials ended"]
+    if len(rates):
+        lines.append(f"WAM_STATE at a listener: {rates.mean():.1f} Hz mean, 1 s windows p50 {np.median(rates):.0f} "
+                     f"min {rates.min():.0f}")
+    servo = seen.hops.latencies_us["WAM_STATE", "WAM_COMMAND"]
+    lines.append(f"servo step (a WAM_STATE to the WAM_COMMAND computed from it): {percentiles_ms(servo)}")
+    for (service, task), windows in sorted(seen.task_windows.items()):
+        if service == "emulator" and task == "step":
+            lines.append(f"emulator step lateness (1 s windows of its heartbeats): p50 "
+                         f"{np.median([w.lateness_p50_s for w in windows]) * 1e3:.2f} ms, worst p99 "
+                         f"{max(w.lateness_p99_s for w in windows) * 1e3:.2f} ms, worst max "
+                         f"{max(w.lateness_max_s for w in windows) * 1e3:.2f} ms; "
+                         f"{windows[-1].overruns - windows[0].overruns} overruns")  # counted since its start
+    faults = ", ".join(f"{kind} ({cause}) {n}" for (kind, cause), n in sorted(seen.faults.items()))
+    lines.append(f"arm faults: {faults or 'none'}")
+    cpu = {name: float(np.mean(shares)) for name, shares in sorted(seen.cpu_shares.items())}
+    lines.append("CPU, share of one core (mean of the heartbeats): "
+                 + ", ".join(f"{name} {share:.2f}" for name, share in cpu.items())
+                 + f"; services {sum(cpu.values()):.2f}"
+                 + ("" if rig_cpu_share is None else f"; every process of the rig {rig_cpu_share:.2f}"))
+    if log_mb_s is not None:
+        lines.append(f"log growth: {log_mb_s:.2f} MB/s")
+    lines.append("latency per hop (arrivals at this listener):")
+    lines.append(table(hop_figures(seen.hops)).rstrip())
+    outcomes = defaultdict(Counter)
+    for (obj, ending), n in seen.trials.items():
+        outcomes[obj][ending] += n
+    lines.append("trials: " + ("; ".join(f"{obj} " + ", ".join(f"{n} {e}" for e, n in sorted(c.items()))
+                                         for obj, c in sorted(outcomes.items())) or "none ended"))
+    return "\n".join(lines) + "\n"
+
+
+def session_cpu_s(session_id: int) -> float:
+    """CPU seconds of every live process of a session (the launcher and all it started)."""
+    total = 0.0
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue  # it exited as we looked
+        if int(fields[3]) == session_id:  # field 6 of stat: session
+            total += (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime, stime
+    return total
+
+
+def newest_log(folder: Path) -> Path | None:
+    logs = sorted(folder.glob("*.lcmlog"), key=lambda p: p.stat().st_mtime)
+    return logs[-1] if logs else None
+
+
+def soak(args, compose_path: Path) -> int:
+    """The rig for ``args.minutes`` (after it settles), then its report; 2 when it cannot start."""
+    with tempfile.TemporaryDirectory(prefix="ait-soak-") as folder:
+        config = Path(folder) / "rig.yaml"
+        sets = [arg for item in args.overrides for arg in ("--set", item)]
+        written = subprocess.run([sys.executable, "-m", "ait.cli", "rig", "config", "--file", str(compose_path),
+                                  "--out", str(config), *(("--config", str(args.config)) if args.config else ()),
+                                  *sets], capture_output=True, text=True)
+        if written.returncode != 0:
+            print(f"ait rig soak: {(written.stderr.strip().splitlines() or ['cannot write the config'])[-1]}",
+                  file=sys.stderr)
+            return 2
+        with open(Path(folder) / "rig.out", "w") as rig_output:
+            run = Soak(args, compose_path, config, rig_output)
+            try:
+                run.listen()
+            finally:
+                run.stop()
+    print(run.report(), end="")
+    return 0
+
+
+class Soak:
+    """The rig started, listened to while the experimenter's blocks go round the objects, stopped."""
+
+    def __init__(self, args, compose_path: Path, config: Path, rig_output):
+        self.args, self.config, self.project_dir = args, config, compose_path.parent
+        self.launcher = subprocess.Popen(
+            [sys.executable, "-m", "ait.cli", "rig", "up", "--file", str(compose_path), "--config", str(config),
+             "--except", "trials"], cwd=self.project_dir, stdout=rig_output, stderr=subprocess.STDOUT,
+            start_new_session=True)
+        self.seen = Observed()
+        self.measuring = False
+        self.experimenter: subprocess.Popen | None = None
+        self.lc = open_lcm(args.url)
+        self.lc.subscribe(".*", self._on_message).set_queue_capacity(5000)
+        self.rig_cpu_share: float | None = None
+        self.log_mb_s: float | None = None
+
+    def _on_message(self, channel: str, data: bytes) -> None:
+        if self.measuring:
+            self.seen.on_message(channel, data, wall_utime())
+
+    def listen(self) -> None:
+        settled = time.monotonic() + SETTLE_S
+        while time.monotonic() < settled and self.launcher.poll() is None:
+            self._handle()
+        self.measuring = True
+        started, cpu_s = time.monotonic(), session_cpu_s(self.launcher.pid)
+        log = newest_log(self.project_dir / "logs")
+        log_bytes = log.stat().st_size if log else 0
+        objects = _cycle(self.args.objects)
+        while time.monotonic() < started + self.args.minutes * 60 and self.launcher.poll() is None:
+            if self.experimenter is None or self.experimenter.poll() is not None:
+                self.experimenter = self._block(next(objects))
+            self._handle()
+        measured_s = time.monotonic() - started
+        self.rig_cpu_share = (session_cpu_s(self.launcher.pid) - cpu_s) / measured_s
+        self.log_mb_s = (log.stat().st_size - log_bytes) / measured_s / 1e6 if log else None
+
+    def stop(self) -> None:
+        if self.experimenter is not None and self.experimenter.poll() is None:
+            self.experimenter.terminate()
+            self.experimenter.wait(timeout=10)
+        if self.launcher.poll() is None:
+            os.killpg(self.launcher.pid, signal.SIGINT)
+        self.launcher.wait(timeout=60)
+
+    def report(self) -> str:
+        return report(self.seen, self.args.minutes, self.rig_cpu_share, self.log_mb_s)
+
+    def _handle(self) -> None:
+        if select.select([self.lc.fileno()], [], [], 0.05)[0]:
+            self.lc.handle()
+
+    def _block(self, obj: str) -> subprocess.Popen:
+        """The experimenter for one block of ARAT trials with ``obj``, on the rig's config."""
+        sets = ["protocol=arat", f"object={obj}", f"trials={self.args.trials}"]
+        return subprocess.Popen([sys.executable, "-m", "ait.cli", "run", "trials", "--config", str(self.config),
+                                 *(arg for item in sets for arg in ("--set", item))], cwd=self.project_dir,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def _cycle(objects):
+    while True:
+        yield from objects
