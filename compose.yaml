@@ -29,6 +29,12 @@ x-service: &service
   volumes:
     - ./config:/rig/config:ro
 
+# a 500 Hz loop's process may ask for SCHED_FIFO (it falls back to nice, and says so, without it)
+x-control-loop: &control-loop
+  cap_add: [SYS_NICE]
+  ulimits:
+    rtprio: 99
+
 services:
   logger:
     <<: *service
@@ -39,7 +45,7 @@ services:
       - ./logs:/rig/logs
 
   emulator:
-    <<: *service
+    <<: [*service, *control-loop]
     # the hardware stand-in; a WAM / BarrettHand driver serving the same channels replaces it
     command: ["ait", "run", "emulator"]
     healthcheck:
@@ -50,7 +56,7 @@ services:
       retries: 3
 
   servo:
-    <<: *service
+    <<: [*service, *control-loop]
     # SERVO_TARGET to WAM torques at 500 Hz and hand commands at 50 Hz, within the safety limits
     command: ["ait", "run", "servo"]
     healthcheck:

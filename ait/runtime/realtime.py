@@ -23,6 +23,7 @@ import numpy as np
 
 from ait.runtime.host import ServiceHost, Timer
 from ait.runtime.lockstep import service_rng
+from ait.runtime.scheduling import raise_priority
 from ait.runtime.service import Service
 from ait.runtime.transport import open_lcm
 
@@ -60,7 +61,11 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
                      ).set_queue_capacity(sub.queue)
     stop = _StopOnSignal()
     _tighten_timer_slack()
+    scheduling = raise_priority(service_cls.realtime_priority) if service_cls.realtime_priority else None
     host.start(wall_utime())
+    if scheduling is not None:
+        host.log.info("%s: %s", service_cls.name, scheduling.describe())
+        host.ctx.metrics.update(scheduling.metrics)
     start = time.monotonic_ns()
     queue = [_Due(start, order, timer) for order, timer in enumerate(host.timers)]
     heapq.heapify(queue)

@@ -95,6 +95,8 @@ class Service:
     inputs: ClassVar[tuple[Input, ...]] = ()
     outputs: ClassVar[tuple[str, ...]] = ()
     periodic: ClassVar[tuple[Periodic, ...]] = ()
+    # in real time, the SCHED_FIFO priority (1..99) its process asks for: a control loop's; 0: none
+    realtime_priority: ClassVar[int] = 0
 
     def __init__(self, params, ctx: Context):
         self.params = params

@@ -51,6 +51,7 @@ class Emulator(Service):
         Periodic("publish_hand", hz=50.0),
         Periodic("publish_truth", hz=50.0),
     )
+    realtime_priority = 80  # the hardware's own loop, as a driver's would be
 
     def start(self, now: int) -> None:
         p = self.params

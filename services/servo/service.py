@@ -40,6 +40,7 @@ class Servo(Service):
     )
     outputs = ("WAM_COMMAND", "HAND_COMMAND")
     periodic = (Periodic("publish_hand", hz=50.0),)
+    realtime_priority = 70  # the 500 Hz control loop, just below the hardware it drives
 
     def start(self, now: int) -> None:
         p = self.params

@@ -1,0 +1,47 @@
+"""A control loop's process scheduled as on a real control computer: SCHED_FIFO where the system
+allows it (root, CAP_SYS_NICE or an ``rtprio`` limit: compose.yaml's ``cap_add`` and ``ulimits``),
+else a raised nice, else as it was; the service logs and reports which it got.
+
+A FIFO process runs before every normal one whenever it is ready, so the 500 Hz loops keep their
+deadlines while the camera and perception take the rest of the machine; the kernel's real-time
+throttling (``sched_rt_runtime_us``) still leaves the others 5 % of each core if one spins.
+"""
+
+import os
+from dataclasses import dataclass
+
+NICE_FALLBACK = -10  # when FIFO is refused: above every normal process of the rig
+
+
+@dataclass(frozen=True)
+class Scheduling:
+    """What the process got: ``fifo`` (``priority`` 1..99), ``nice`` (``priority`` the nice value)
+    or ``normal`` (the nice value it had)."""
+
+    policy: str
+    priority: int
+    why: str = ""  # why it is not what was asked for
+
+    def describe(self) -> str:
+        got = f"SCHED_FIFO priority {self.priority}" if self.policy == "fifo" else f"nice {self.priority}"
+        return got + (f" ({self.why})" if self.why else "")
+
+    @property
+    def metrics(self) -> dict[str, float]:
+        """For the heartbeat: the FIFO priority (0: none) and the nice value."""
+        return {"rt_priority": float(self.priority if self.policy == "fifo" else 0),
+                "nice": float(os.getpriority(os.PRIO_PROCESS, 0))}
+
+
+def raise_priority(fifo_priority: int) -> Scheduling:
+    """SCHED_FIFO at ``fifo_priority``, else nice ``NICE_FALLBACK``, else the nice it has."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(fifo_priority))
+        return Scheduling("fifo", fifo_priority)
+    except OSError as exc:
+        refused = f"SCHED_FIFO refused: {exc.strerror}"
+    try:
+        os.setpriority(os.PRIO_PROCESS, 0, NICE_FALLBACK)
+        return Scheduling("nice", NICE_FALLBACK, refused)
+    except OSError as exc:
+        return Scheduling("normal", os.getpriority(os.PRIO_PROCESS, 0), f"{refused}; nice refused: {exc.strerror}")

@@ -1,0 +1,38 @@
+"""A control loop's scheduling: SCHED_FIFO where allowed, a raised nice else, and what it got said."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+from ait.runtime.scheduling import Scheduling
+
+ASK = ("s = raise_priority(20); print(s.policy, s.priority, os.sched_getscheduler(0) == os.SCHED_FIFO, "
+       "os.getpriority(os.PRIO_PROCESS, 0), s.why.replace(' ', '_') or '-')")
+
+
+def in_child(code: str) -> list[str]:
+    """``code`` in a process of its own, so the test runner keeps its own scheduling."""
+    setup = "import os, resource; from ait.runtime.scheduling import raise_priority; "
+    return subprocess.run([sys.executable, "-c", setup + code], capture_output=True, text=True,
+                          check=True).stdout.split()
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="SCHED_FIFO needs root or CAP_SYS_NICE")
+def test_with_the_right_to_it_the_process_runs_sched_fifo():
+    assert in_child(ASK)[:3] == ["fifo", "20", "True"]
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="drops root to be refused; as a user it is refused anyway")
+def test_a_process_without_the_right_keeps_its_scheduling_and_says_why():
+    policy, priority, fifo, nice, why = in_child("os.setuid(65534); " + ASK)  # nobody
+    assert (policy, fifo, int(priority)) == ("normal", "False", int(nice))
+    assert why.startswith("SCHED_FIFO_refused:") and "nice_refused:" in why
+
+
+def test_what_was_got_is_described_for_the_log_and_the_heartbeat():
+    scheduling = Scheduling("nice", -10, "SCHED_FIFO refused: Operation not permitted")
+    assert scheduling.describe() == "nice -10 (SCHED_FIFO refused: Operation not permitted)"
+    assert scheduling.metrics["rt_priority"] == 0.0
+    assert Scheduling("fifo", 80).describe() == "SCHED_FIFO priority 80"
