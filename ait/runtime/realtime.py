@@ -8,9 +8,15 @@ runs, also when the loop is behind and its tasks run back to back (an emulator s
 command that came during the last one), and as it arrives while the loop waits for a deadline.
 SIGINT and SIGTERM stop the loop at the next wake-up; the service's ``stop`` runs and a last
 heartbeat says STOPPING.
+
+Once the service has started, what its process holds (modules, models, compiled code: about
+120,000 objects for the servo) is frozen out of the garbage collector, whose full collections
+scanned it all and stopped a 500 Hz loop for up to 60 ms; the longest pause since is in the
+heartbeat (``gc_pause_max_ms``).
 """
 
 import ctypes
+import gc
 import heapq
 import os
 import select
@@ -63,6 +69,7 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     _tighten_timer_slack()
     scheduling = raise_priority(service_cls.realtime_priority) if service_cls.realtime_priority else None
     host.start(wall_utime())
+    _watch_garbage_collection(host.ctx.metrics)
     if scheduling is not None:
         host.log.info("%s: %s", service_cls.name, scheduling.describe())
         host.ctx.metrics.update(scheduling.metrics)
@@ -81,6 +88,21 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
         heapq.heapreplace(queue, due)
     host.stop(wall_utime())
     return 0
+
+
+def _watch_garbage_collection(metrics: dict[str, float]) -> None:
+    """Freezes what the process holds now, and keeps the longest collection pause in ``metrics``."""
+    gc.freeze()
+    metrics.update(gc_frozen=float(gc.get_freeze_count()), gc_pause_max_ms=0.0)
+    started = [0.0]
+
+    def timed(phase: str, info: dict) -> None:
+        if phase == "start":
+            started[0] = time.perf_counter()
+        else:
+            metrics["gc_pause_max_ms"] = max(metrics["gc_pause_max_ms"], (time.perf_counter() - started[0]) * 1e3)
+
+    gc.callbacks.append(timed)
 
 
 def _drain(lc, bus_fd: int) -> None:

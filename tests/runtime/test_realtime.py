@@ -84,6 +84,8 @@ def test_messages_are_handled_between_tasks_that_run_back_to_back():
         assert behind_beat.tasks[0].overruns > 0, "the step is behind, as meant"
         assert metric(behind_beat, "cpu_share") > 0.6 and metric(commander_beat, "cpu_share") < 0.3, \
             "the heartbeat says how much of a core the process took"
+        assert metric(behind_beat, "gc_frozen") > 10_000, "what the process held at start is out of the collector's way"
+        assert metric(behind_beat, "gc_pause_max_ms") < 10
     finally:
         assert [stop(behind), stop(commander)] == [0, 0]
     assert received >= 0.9 * sent - 200, f"handled {received} of {sent} commands"
