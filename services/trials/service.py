@@ -124,6 +124,7 @@ class Trials(Service):
         self.plan: TrialPlan | None = None
         self.scorer: Scorer | None = None
         self.started_us = self.asked_us = 0
+        self.unanswered = 0  # scene requests in a row that timed out
         self.pending: set[int] = set()
         self.next_request = 1
         self.fingers = 0
@@ -178,6 +179,7 @@ class Trials(Service):
                 self._place_block(now)
             return
         if not self.pending:
+            self.unanswered = 0
             self.scene_trouble.report("")
             if self.phase == "setup":
                 self.phase, self.until_us = "settle", now + round(self.params.settle_s * 1e6)
@@ -196,7 +198,9 @@ class Trials(Service):
         if self.phase == "between" and now >= self.until_us:
             self._next_trial(now)
         elif self.phase == "setup" and now - self.asked_us > self.params.answer_timeout_s * 1e6:
-            self.scene_trouble.report("the emulator does not answer SIM_CONTROL; asking again")
+            self.unanswered += 1
+            if self.unanswered > 1:  # the first may have gone out before a starting emulator listened
+                self.scene_trouble.report("the emulator does not answer SIM_CONTROL; asking again")
             self._set_scene(now)
         elif self.phase == "settle" and now >= self.until_us:
             self._start(now)

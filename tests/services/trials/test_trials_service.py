@@ -169,3 +169,14 @@ def test_a_mode_label_the_assist_contradicts_degrades_the_heartbeat(rig):
 def test_parameters_it_cannot_use_are_refused(params, message):
     with pytest.raises(ParamError, match=message):
         TrialsParams(**params)
+
+
+def test_an_emulator_still_starting_is_asked_again_quietly_and_then_reported():
+    rig = TrialsRig(emulator=False)
+    rig.sim.run_for(2.5)
+    assert rig.sim.hosts[0].state == msgs.heartbeat_t.STATE_RUNNING, "the first request went out too early"
+    assert sum(ch == "SIM_CONTROL" and m.op == msgs.sim_control_t.OP_RESET for ch, _, m in rig.said) == 2
+    rig.sim.run_for(2.0)
+    assert rig.sim.hosts[0].state == msgs.heartbeat_t.STATE_DEGRADED
+    assert "the emulator does not answer SIM_CONTROL" in rig.sim.hosts[0].detail
+    rig.sim.close()
