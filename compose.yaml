@@ -29,8 +29,9 @@ x-service: &service
   volumes:
     - ./config:/rig/config:ro
 
-# a 500 Hz loop's process may ask for SCHED_FIFO (it falls back to nice, and says so, without it)
-x-control-loop: &control-loop
+# the hardware's loop, the servo and the BCI chain (subject, decoder, assist) ask for SCHED_FIFO; each
+# falls back to nice, and says so in its log and heartbeat, without it
+x-realtime: &realtime
   cap_add: [SYS_NICE]
   ulimits:
     rtprio: 99
@@ -45,7 +46,7 @@ services:
       - ./logs:/rig/logs
 
   emulator:
-    <<: [*service, *control-loop]
+    <<: [*service, *realtime]
     # the hardware stand-in; a WAM / BarrettHand driver serving the same channels replaces it
     command: ["ait", "run", "emulator"]
     healthcheck:
@@ -56,7 +57,7 @@ services:
       retries: 3
 
   servo:
-    <<: [*service, *control-loop]
+    <<: [*service, *realtime]
     # SERVO_TARGET to WAM torques at 500 Hz and hand commands at 50 Hz, within the safety limits
     command: ["ait", "run", "servo"]
     healthcheck:
@@ -67,7 +68,7 @@ services:
       retries: 3
 
   assist:
-    <<: *service
+    <<: [*service, *realtime]
     # USER_COMMAND to SERVO_TARGET, once per command, with autonomy infused teleoperation
     # (the rig config's assist.mode: ait; dc for direct control, the user's velocities as they are)
     command: ["ait", "run", "assist"]
@@ -112,7 +113,7 @@ services:
       retries: 3
 
   decoder:
-    <<: *service
+    <<: [*service, *realtime]
     # NEURAL_BINS to USER_COMMAND. It refuses to start without its decoder file, which calibration
     # writes (the rig config's decoder.decoder_path): `python scripts/make_decoder.py
     # decoders/subject_1.npz` (/rig/decoders in the container, ./decoders under `ait rig up`)
@@ -128,7 +129,7 @@ services:
       retries: 3
 
   subject:
-    <<: *service
+    <<: [*service, *realtime]
     # the simulated BCI user: TASK and its delayed view of the rig to NEURAL_BINS (subject 1: 192
     # channels, 33 Hz); for subject 2, subject.profile: subject_2 and decoder.expected_channels: 384
     # in the rig config. session_seed=0 is the day `make_decoder.py` calibrates on by default

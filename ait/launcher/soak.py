@@ -3,10 +3,13 @@ a lab needs to trust it: WAM_STATE's rate at a listener, the servo's step latenc
 lateness and overruns, arm faults by cause, CPU per service, the log's growth, latency per hop and
 the trials' outcomes.
 
-The rig is ``ait rig up`` (its options pass through) without its own experimenter; the soak starts
-``ait run trials`` for one object after another (a block of ``--trials`` each), round the objects
-until the time is up, all on one rig config (``ait rig config``'s). It listens on the rig's bus
-and reads the heartbeats; the whole rig's CPU is every process of the launcher's session.
+The rig is ``ait rig up`` without its own experimenter; the soak starts ``ait run trials`` for one
+object after another (a block of ``--trials`` each), round the objects until the time is up, all on
+one rig config (``ait rig config``'s). It hears the heartbeats and the trials' events as they come;
+rates, faults and latencies come afterwards from the rig's own log (lcm-logger stamps each message
+as it arrives, in C: a Python listener's pauses would show as the rig's), over the soak's span.
+The whole rig's CPU is every process of the launcher's session; the rig's output is kept beside
+its log.
 """
 
 import os
@@ -20,6 +23,7 @@ from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import lcm
 import numpy as np
 
 from ait import msgs
@@ -34,6 +38,7 @@ FAULTS = {WAM.SAFETY_FAULT_VELOCITY: "velocity", WAM.SAFETY_FAULT_TIMEOUT: "watc
 ENDINGS = {msgs.trial_event_t.EVENT_SUCCESS: "success", msgs.trial_event_t.EVENT_FAILURE: "failure",
            msgs.trial_event_t.EVENT_TIMEOUT: "timeout"}
 SETTLE_S = 15.0  # from the launch to the first block: every service up, the templates loaded
+LIVE = ("HEARTBEAT", "TRIAL_EVENT")  # heard as they come; the rest is read from the log
 
 
 @dataclass
@@ -46,6 +51,8 @@ class Observed:
     trials: Counter = field(default_factory=Counter)  # (object, ending) -> count
     cpu_shares: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
     task_windows: dict[tuple[str, str], list] = field(default_factory=lambda: defaultdict(list))
+    gc_pause_ms: Counter = field(default_factory=Counter)  # service -> its longest collection pause
+    handler_p99_ms: Counter = field(default_factory=Counter)  # (service, handler) -> its worst window's p99
     _safety: int = WAM.SAFETY_IDLE
 
     def on_message(self, channel: str, data: bytes, arrival_us: int) -> None:
@@ -67,6 +74,11 @@ class Observed:
             metrics = dict(zip(beat.metric_names, beat.metric_values))
             if "cpu_share" in metrics:
                 self.cpu_shares[beat.name].append(metrics["cpu_share"])
+            self.gc_pause_ms[beat.name] = max(self.gc_pause_ms[beat.name], metrics.get("gc_pause_max_ms", 0.0))
+            for name, value in metrics.items():
+                if name.endswith("_ms_p99"):
+                    key = (beat.name, name.removesuffix("_ms_p99"))
+                    self.handler_p99_ms[key] = max(self.handler_p99_ms[key], value)
             for task in beat.tasks:
                 self.task_windows[beat.name, task.name].append(task)
 
@@ -96,10 +108,13 @@ def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s
     rates = np.array([n for _, n in sorted(seen.states_per_second.items())[1:-1]])  # whole seconds only
     lines = [f"soak: {minutes:g} min of the rig in real time, {seen.trials_ended} trials ended"]
     if len(rates):
-        lines.append(f"WAM_STATE at a listener: {rates.mean():.1f} Hz mean, 1 s windows p50 {np.median(rates):.0f} "
+        lines.append(f"WAM_STATE at the logger: {rates.mean():.1f} Hz mean, 1 s windows p50 {np.median(rates):.0f} "
                      f"min {rates.min():.0f}")
     servo = seen.hops.latencies_us["WAM_STATE", "WAM_COMMAND"]
     lines.append(f"servo step (a WAM_STATE to the WAM_COMMAND computed from it): {percentiles_ms(servo)}")
+    if ("servo", "on_wam_state") in seen.handler_p99_ms:
+        lines.append(f"  of which the servo's own handler (worst 1 s window's p99): "
+                     f"{seen.handler_p99_ms['servo', 'on_wam_state']:.2f} ms")
     for (service, task), windows in sorted(seen.task_windows.items()):
         if service == "emulator" and task == "step":
             lines.append(f"emulator step lateness (1 s windows of its heartbeats): p50 "
@@ -114,9 +129,12 @@ def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s
                  + ", ".join(f"{name} {share:.2f}" for name, share in cpu.items())
                  + f"; services {sum(cpu.values()):.2f}"
                  + ("" if rig_cpu_share is None else f"; every process of the rig {rig_cpu_share:.2f}"))
+    if seen.gc_pause_ms:
+        lines.append("longest garbage collection pause: "
+                     + ", ".join(f"{name} {ms:.1f} ms" for name, ms in sorted(seen.gc_pause_ms.items())))
     if log_mb_s is not None:
         lines.append(f"log growth: {log_mb_s:.2f} MB/s")
-    lines.append("latency per hop (arrivals at this listener):")
+    lines.append("latency per hop (arrivals at the logger):")
     lines.append(table(hop_figures(seen.hops)).rstrip())
     outcomes = defaultdict(Counter)
     for (obj, ending), n in seen.trials.items():
@@ -146,6 +164,7 @@ def newest_log(folder: Path) -> Path | None:
 
 def soak(args, compose_path: Path) -> int:
     """The rig for ``args.minutes`` (after it settles), then its report; 2 when it cannot start."""
+    project_dir = compose_path.parent
     with tempfile.TemporaryDirectory(prefix="ait-soak-") as folder:
         config = Path(folder) / "rig.yaml"
         sets = [arg for item in args.overrides for arg in ("--set", item)]
@@ -156,13 +175,17 @@ def soak(args, compose_path: Path) -> int:
             print(f"ait rig soak: {(written.stderr.strip().splitlines() or ['cannot write the config'])[-1]}",
                   file=sys.stderr)
             return 2
-        with open(Path(folder) / "rig.out", "w") as rig_output:
+        (project_dir / "logs").mkdir(exist_ok=True)
+        output = project_dir / "logs" / time.strftime("soak-%Y%m%d-%H%M%S.out")
+        with open(output, "w") as rig_output:
             run = Soak(args, compose_path, config, rig_output)
             try:
                 run.listen()
             finally:
                 run.stop()
+    run.read_log()
     print(run.report(), end="")
+    print(f"the rig's output: {output}; its log: {run.log}")
     return 0
 
 
@@ -179,7 +202,9 @@ class Soak:
         self.measuring = False
         self.experimenter: subprocess.Popen | None = None
         self.lc = open_lcm(args.url)
-        self.lc.subscribe(".*", self._on_message).set_queue_capacity(5000)
+        self.lc.subscribe("HEARTBEAT|TRIAL_EVENT", self._on_message)
+        self.span_us = (0, 0)
+        self.log: Path | None = None
         self.rig_cpu_share: float | None = None
         self.log_mb_s: float | None = None
 
@@ -192,17 +217,18 @@ class Soak:
         while time.monotonic() < settled and self.launcher.poll() is None:
             self._handle()
         self.measuring = True
-        started, cpu_s = time.monotonic(), session_cpu_s(self.launcher.pid)
-        log = newest_log(self.project_dir / "logs")
-        log_bytes = log.stat().st_size if log else 0
+        started, started_us, cpu_s = time.monotonic(), wall_utime(), session_cpu_s(self.launcher.pid)
+        self.log = newest_log(self.project_dir / "logs")
+        log_bytes = self.log.stat().st_size if self.log else 0
         objects = _cycle(self.args.objects)
         while time.monotonic() < started + self.args.minutes * 60 and self.launcher.poll() is None:
             if self.experimenter is None or self.experimenter.poll() is not None:
                 self.experimenter = self._block(next(objects))
             self._handle()
         measured_s = time.monotonic() - started
+        self.span_us = (started_us, wall_utime())
         self.rig_cpu_share = (session_cpu_s(self.launcher.pid) - cpu_s) / measured_s
-        self.log_mb_s = (log.stat().st_size - log_bytes) / measured_s / 1e6 if log else None
+        self.log_mb_s = (self.log.stat().st_size - log_bytes) / measured_s / 1e6 if self.log else None
 
     def stop(self) -> None:
         if self.experimenter is not None and self.experimenter.poll() is None:
@@ -211,6 +237,18 @@ class Soak:
         if self.launcher.poll() is None:
             os.killpg(self.launcher.pid, signal.SIGINT)
         self.launcher.wait(timeout=60)
+
+    def read_log(self) -> None:
+        """Rates, faults and hops from the logger's stamps over the soak's span."""
+        if self.log is None:
+            return
+        events = lcm.EventLog(str(self.log), "r")
+        try:
+            for event in events:
+                if self.span_us[0] <= event.timestamp <= self.span_us[1] and event.channel not in LIVE:
+                    self.seen.on_message(event.channel, event.data, event.timestamp)
+        finally:
+            events.close()
 
     def report(self) -> str:
         return report(self.seen, self.args.minutes, self.rig_cpu_share, self.log_mb_s)

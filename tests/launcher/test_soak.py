@@ -28,7 +28,7 @@ def test_the_state_rate_is_counted_per_whole_second_at_the_listener():
     seen = Observed()
     for i in range(1500):  # 500 Hz for 3 s
         seen.on_message("WAM_STATE", state(i * 2000), 1_000_000 + i * 2000)
-    assert "WAM_STATE at a listener: 500.0 Hz mean, 1 s windows p50 500 min 500" in report(seen, 0.05, None, None)
+    assert "WAM_STATE at the logger: 500.0 Hz mean, 1 s windows p50 500 min 500" in report(seen, 0.05, None, None)
 
 
 def test_trials_are_counted_by_object_and_ending():
