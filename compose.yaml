@@ -29,8 +29,8 @@ x-service: &service
   volumes:
     - ./config:/rig/config:ro
 
-# the hardware's loop, the servo and the BCI chain (subject, decoder, assist) ask for SCHED_FIFO; each
-# falls back to nice, and says so in its log and heartbeat, without it
+# the 500 Hz loops (the hardware's and the servo's) ask for SCHED_FIFO; each falls back to nice, and
+# says so in its log and heartbeat, without it
 x-realtime: &realtime
   cap_add: [SYS_NICE]
   ulimits:
@@ -68,7 +68,7 @@ services:
       retries: 3
 
   assist:
-    <<: [*service, *realtime]
+    <<: *service
     # USER_COMMAND to SERVO_TARGET, once per command, with autonomy infused teleoperation
     # (the rig config's assist.mode: ait; dc for direct control, the user's velocities as they are)
     command: ["ait", "run", "assist"]
@@ -113,7 +113,7 @@ services:
       retries: 3
 
   decoder:
-    <<: [*service, *realtime]
+    <<: *service
     # NEURAL_BINS to USER_COMMAND. It refuses to start without its decoder file, which calibration
     # writes (the rig config's decoder.decoder_path): `python scripts/make_decoder.py
     # decoders/subject_1.npz` (/rig/decoders in the container, ./decoders under `ait rig up`)
@@ -129,7 +129,7 @@ services:
       retries: 3
 
   subject:
-    <<: [*service, *realtime]
+    <<: *service
     # the simulated BCI user: TASK and its delayed view of the rig to NEURAL_BINS (subject 1: 192
     # channels, 33 Hz); for subject 2, subject.profile: subject_2 and decoder.expected_channels: 384
     # in the rig config. session_seed=0 is the day `make_decoder.py` calibrates on by default

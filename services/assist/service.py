@@ -36,7 +36,6 @@ class Assist(Service):
         Input("OBJECTS", "on_objects"),
     )
     outputs = ("SERVO_TARGET", "ASSIST_STATUS")
-    realtime_priority = 60  # the BCI chain: a bin's command reaches the servo within its control period
 
     def start(self, now: int) -> None:
         p = self.params

@@ -45,7 +45,6 @@ class Decoder(Service):
     Params = DecoderParams
     inputs = (Input("NEURAL_BINS", "on_bins"),)
     outputs = ("USER_COMMAND",)
-    realtime_priority = 60  # the BCI chain, as the assist
 
     def start(self, now: int) -> None:
         p = self.params

@@ -117,7 +117,6 @@ class Subject(Service):
     )
     outputs = ("NEURAL_BINS",)
     periodic = (Periodic("emit_bin", hz="bin_hz"),)
-    realtime_priority = 60  # stands for the implant's recording system, which keeps its bins' clock
 
     def start(self, now: int) -> None:
         p = self.params
