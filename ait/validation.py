@@ -128,6 +128,8 @@ def _norm_at_most(vector: Sequence[float], limit: float, field: str) -> None:
 # --- rules per type ----------------------------------------------------------------------------
 
 _SAFETY = _enum_values(msgs.wam_state_t, "SAFETY_")
+_DEPTH_ENCODINGS = _enum_values(msgs.camera_rgbd_t, "DEPTH_")
+_COLOR_ENCODINGS = _enum_values(msgs.camera_rgbd_t, "COLOR_")
 _HAND_MOTOR_MODES = _enum_values(msgs.hand_command_t, "MODE_")
 _SIM_OPS = _enum_values(msgs.sim_control_t, "OP_")
 _TARGET_MODES = _enum_values(msgs.servo_target_t, "TARGET_")
@@ -185,8 +187,12 @@ def _camera_rgbd(m: msgs.camera_rgbd_t) -> None:
     check(m.width > 0 and m.height > 0, "empty image")
     check(m.fx > 0 and m.fy > 0, "focal length not positive")
     check(m.depth_scale > 0, "depth_scale not positive")
-    check(m.depth_size == 2 * m.width * m.height, "depth_size does not match width x height")
-    check(m.color_size == 3 * m.width * m.height, "color_size does not match width x height")
+    _enum(m.depth_encoding, _DEPTH_ENCODINGS, "depth_encoding")
+    _enum(m.color_encoding, _COLOR_ENCODINGS, "color_encoding")
+    check(m.depth_encoding != msgs.camera_rgbd_t.DEPTH_RAW or m.depth_size == 2 * m.width * m.height,
+          "depth_size does not match width x height")
+    check(m.color_encoding != msgs.camera_rgbd_t.COLOR_RAW or m.color_size == 3 * m.width * m.height,
+          "color_size does not match width x height")
     _unit_quaternion(m.orientation, "orientation")
 
 

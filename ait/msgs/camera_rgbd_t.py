@@ -12,14 +12,26 @@ class camera_rgbd_t(object):
     CAMERA_RGBD, >= 10 Hz: one frame of the RGB-D camera on the robot's neck.
     Camera (optical) frame: x right, y down, z forward along the optical axis; pinhole intrinsics.
     Images are row-major, width x height, carried as byte arrays (numeric arrays are ~200x slower
-    to encode in Python).
+    to encode in Python), raw or compressed as their encodings say (ait/images.py reads and writes
+    them): depth losslessly, colour raw or as JPEG or PNG.
     """
 
-    __slots__ = ["utime", "width", "height", "fx", "fy", "cx", "cy", "position", "orientation", "depth_scale", "depth_size", "depth", "color_size", "color"]
+    __slots__ = ["utime", "width", "height", "fx", "fy", "cx", "cy", "position", "orientation", "depth_scale", "depth_encoding", "depth_size", "depth", "color_encoding", "color_size", "color"]
 
-    __typenames__ = ["int64_t", "int16_t", "int16_t", "double", "double", "double", "double", "double", "double", "double", "int32_t", "byte", "int32_t", "byte"]
+    __typenames__ = ["int64_t", "int16_t", "int16_t", "double", "double", "double", "double", "double", "double", "double", "int8_t", "int32_t", "byte", "int8_t", "int32_t", "byte"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, [3], [4], None, None, ["depth_size"], None, ["color_size"]]
+    __dimensions__ = [None, None, None, None, None, None, None, [3], [4], None, None, None, ["depth_size"], None, None, ["color_size"]]
+
+    DEPTH_RAW = 0
+    """ depth[] holds the uint16 little-endian units as they are """
+    DEPTH_ZLIB = 1
+    """ depth[] holds them deflated (zlib) """
+    COLOR_RAW = 0
+    """ color[] holds the RGB bytes as they are """
+    COLOR_JPEG = 1
+    """ color[] holds a JPEG file """
+    COLOR_PNG = 2
+    """ color[] holds a PNG file """
 
     def __init__(self):
         self.utime = 0
@@ -82,27 +94,39 @@ class camera_rgbd_t(object):
         LCM Type: double
         """
 
+        self.depth_encoding = 0
+        """
+        one of DEPTH_*
+        LCM Type: int8_t
+        """
+
         self.depth_size = 0
         """
-        bytes, = 2 * width * height
+        bytes of depth[]: 2 * width * height when raw
         LCM Type: int32_t
         """
 
         self.depth = b""
         """
-        uint16 little-endian depth along z; 0 = no reading
+        uint16 little-endian depth along z, encoded; 0 = no reading
         LCM Type: byte[depth_size]
+        """
+
+        self.color_encoding = 0
+        """
+        one of COLOR_*
+        LCM Type: int8_t
         """
 
         self.color_size = 0
         """
-        bytes, = 3 * width * height
+        bytes of color[]: 3 * width * height when raw
         LCM Type: int32_t
         """
 
         self.color = b""
         """
-        RGB, 8 bits per channel
+        RGB, 8 bits per channel, encoded
         LCM Type: byte[color_size]
         """
 
@@ -117,9 +141,9 @@ class camera_rgbd_t(object):
         buf.write(struct.pack(">qhhdddd", self.utime, self.width, self.height, self.fx, self.fy, self.cx, self.cy))
         buf.write(struct.pack('>3d', *self.position[:3]))
         buf.write(struct.pack('>4d', *self.orientation[:4]))
-        buf.write(struct.pack(">di", self.depth_scale, self.depth_size))
+        buf.write(struct.pack(">dbi", self.depth_scale, self.depth_encoding, self.depth_size))
         buf.write(bytearray(self.depth[:self.depth_size]))
-        buf.write(struct.pack(">i", self.color_size))
+        buf.write(struct.pack(">bi", self.color_encoding, self.color_size))
         buf.write(bytearray(self.color[:self.color_size]))
 
     @staticmethod
@@ -138,16 +162,16 @@ class camera_rgbd_t(object):
         self.utime, self.width, self.height, self.fx, self.fy, self.cx, self.cy = struct.unpack(">qhhdddd", buf.read(44))
         self.position = struct.unpack('>3d', buf.read(24))
         self.orientation = struct.unpack('>4d', buf.read(32))
-        self.depth_scale, self.depth_size = struct.unpack(">di", buf.read(12))
+        self.depth_scale, self.depth_encoding, self.depth_size = struct.unpack(">dbi", buf.read(13))
         self.depth = buf.read(self.depth_size)
-        self.color_size = struct.unpack(">i", buf.read(4))[0]
+        self.color_encoding, self.color_size = struct.unpack(">bi", buf.read(5))
         self.color = buf.read(self.color_size)
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if camera_rgbd_t in parents: return 0
-        tmphash = (0xaf757679b8a19202) & 0xffffffffffffffff
+        tmphash = (0x1f53c80d8bc624d7) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -56,3 +56,7 @@ def main() -> None:
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser("msgs", help="regenerate ait/msgs from messages/*.lcm")
     parser.set_defaults(func=lambda args: main())
+
+
+if __name__ == "__main__":  # when the bindings are too stale for `ait` itself to start
+    main()

@@ -14,6 +14,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ait import msgs
+from ait.images import COLOR_ENCODINGS, DEPTH_ENCODINGS, encode_color, encode_depth
 from ait.pinhole import Intrinsics
 from ait.runtime import Input, ParamError, Periodic, Service, param
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
@@ -38,6 +39,9 @@ class CameraParams:
     near_clip_m: float = param(0.1, "nothing nearer is rendered")
     far_clip_m: float = param(4.0, "nothing farther is rendered")
     depth_noise: bool = param(True, "give the depth a structured-light sensor's noise; off: exact depth")
+    depth_encoding: str = param("zlib", f"how depth travels (lossless): {', '.join(DEPTH_ENCODINGS)}")
+    color_encoding: str = param("jpeg", f"how colour travels: {', '.join(COLOR_ENCODINGS)}")
+    jpeg_quality: int = param(90, "JPEG quality, 1..95")
 
     def __post_init__(self):
         if (self.width_px, self.height_px) not in IMAGE_SIZES_PX:
@@ -51,6 +55,12 @@ class CameraParams:
                              f"{self.far_clip_m}", "near_clip_m")
         if np.allclose(self.camera_position_m, self.look_at_m):
             raise ParamError("is the camera position itself; the camera would look nowhere", "look_at_m")
+        if self.depth_encoding not in DEPTH_ENCODINGS:
+            raise ParamError(f"{self.depth_encoding!r} is not one of {', '.join(DEPTH_ENCODINGS)}", "depth_encoding")
+        if self.color_encoding not in COLOR_ENCODINGS:
+            raise ParamError(f"{self.color_encoding!r} is not one of {', '.join(COLOR_ENCODINGS)}", "color_encoding")
+        if not 1 <= self.jpeg_quality <= 95:
+            raise ParamError(f"must be within 1..95, not {self.jpeg_quality}", "jpeg_quality")
 
 
 class Camera(Service):
@@ -106,17 +116,19 @@ class Camera(Service):
         if self.params.depth_noise:
             depth_m = noisy_depth(depth_m, self.noise, self.ctx.rng)
         noised = clock()
-        self.ctx.publish("CAMERA_RGBD", frame_message(now, self.intrinsics, self.camera2world, depth_m,
-                                                      picture.rgb))
+        frame = frame_message(now, self.intrinsics, self.camera2world, depth_m, picture.rgb, self.params)
+        encoded = clock()
+        self.ctx.publish("CAMERA_RGBD", frame)
         self.ctx.metrics.update(
             render_ms=1e3 * (rendered - started), noise_ms=1e3 * (noised - rendered),
-            total_ms=1e3 * (clock() - started), frames=self.ctx.metrics["frames"] + 1,
+            encode_ms=1e3 * (encoded - noised), total_ms=1e3 * (clock() - started),
+            frame_kb=(frame.depth_size + frame.color_size) / 1e3, frames=self.ctx.metrics["frames"] + 1,
             objects=len(self.mirror.bodies), objects_refused=len(self.mirror.refused))
 
 
 def frame_message(now: int, intrinsics: Intrinsics, camera2world: np.ndarray, depth_m: np.ndarray,
-                  rgb: np.ndarray) -> msgs.camera_rgbd_t:
-    """CAMERA_RGBD for one picture; depth 0 stays 0 (no reading)."""
+                  rgb: np.ndarray, params: CameraParams = CameraParams()) -> msgs.camera_rgbd_t:
+    """CAMERA_RGBD for one picture, encoded as ``params`` say; depth 0 stays 0 (no reading)."""
     frame = msgs.camera_rgbd_t()
     frame.utime = now
     frame.width, frame.height = intrinsics.width, intrinsics.height
@@ -124,8 +136,11 @@ def frame_message(now: int, intrinsics: Intrinsics, camera2world: np.ndarray, de
     frame.position = camera2world[:3, 3].tolist()
     frame.orientation = Rotation.from_matrix(camera2world[:3, :3]).as_quat().tolist()  # (x, y, z, w)
     frame.depth_scale = DEPTH_SCALE_M
-    frame.depth = np.clip(np.round(depth_m / DEPTH_SCALE_M), 0, MAX_DEPTH_UNITS).astype("<u2").tobytes()
+    frame.depth_encoding = DEPTH_ENCODINGS[params.depth_encoding]
+    units = np.clip(np.round(depth_m / DEPTH_SCALE_M), 0, MAX_DEPTH_UNITS).astype("<u2")
+    frame.depth = encode_depth(units, frame.depth_encoding)
     frame.depth_size = len(frame.depth)
-    frame.color = rgb.tobytes()
+    frame.color_encoding = COLOR_ENCODINGS[params.color_encoding]
+    frame.color = encode_color(rgb, frame.color_encoding, params.jpeg_quality)
     frame.color_size = len(frame.color)
     return frame

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ait import msgs
+from ait.images import ImageError, decode_depth
 from ait.pinhole import Intrinsics
 
 UNIT_QUATERNION_TOLERANCE = 1e-3  # the message carries doubles: a larger error is a broken sender
@@ -33,9 +35,10 @@ class DepthFrame:
 
 def decode_frame(width: int, height: int, fx: float, fy: float, cx: float, cy: float,
                  position: Sequence[float], orientation: Sequence[float], depth_scale: float,
-                 depth: bytes) -> DepthFrame:
+                 depth: bytes, depth_encoding: int = msgs.camera_rgbd_t.DEPTH_RAW) -> DepthFrame:
     """The depth image and the camera of one frame, from CAMERA_RGBD's fields (depth: uint16
-    little-endian, row-major; orientation: quaternion x, y, z, w of camera2world)."""
+    little-endian, row-major, encoded as ``depth_encoding`` says; orientation: quaternion x, y, z, w
+    of camera2world)."""
     if width <= 0 or height <= 0:
         raise BadFrame(f"image size {width}x{height} is not positive")
     if not np.all(np.isfinite([fx, fy, cx, cy])) or fx <= 0 or fy <= 0:
@@ -46,9 +49,10 @@ def decode_frame(width: int, height: int, fx: float, fy: float, cx: float, cy: f
         raise BadFrame(f"camera orientation {tuple(orientation)} is not a unit quaternion")
     if not np.isfinite(depth_scale) or depth_scale <= 0:
         raise BadFrame(f"depth_scale {depth_scale} is not a positive number of metres per unit")
-    if len(depth) != 2 * width * height:
-        raise BadFrame(f"depth has {len(depth)} bytes; a {width}x{height} uint16 image has {2 * width * height}")
-    units = np.frombuffer(depth, "<u2").reshape(height, width)
+    try:
+        units = decode_depth(depth, depth_encoding, width, height)
+    except ImageError as exc:
+        raise BadFrame(str(exc)) from None
     if not units.any():
         raise BadFrame("depth has no reading (every pixel is 0)")
     camera2world = np.eye(4)

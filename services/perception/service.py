@@ -90,7 +90,7 @@ class Perception(Service):
             if not self.arm:
                 raise BadFrame("no WAM_STATE yet: the robot cannot be told from the objects")
             frame = decode_frame(msg.width, msg.height, msg.fx, msg.fy, msg.cx, msg.cy, msg.position,
-                                 msg.orientation, msg.depth_scale, msg.depth)
+                                 msg.orientation, msg.depth_scale, msg.depth, msg.depth_encoding)
             decoded = clock()
             joints = robot_joint_angles(self._arm_at(msg.utime), *self.hand)
             result = perceive(frame, joints, self.robot, clock, self.params.pipeline, self.templates)

@@ -9,6 +9,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ait import msgs
+from ait.images import decode_color, decode_depth
 from ait.model_library import Placement, load_scene
 from ait.robot.description import load_description
 from ait.runtime import Lockstep
@@ -33,8 +34,8 @@ class Frame:
     def decode(cls, data: bytes) -> "Frame":
         msg = msgs.camera_rgbd_t.decode(data)
         shape = (msg.height, msg.width)
-        depth_m = np.frombuffer(msg.depth, "<u2").reshape(shape) * msg.depth_scale
-        rgb = np.frombuffer(msg.color, np.uint8).reshape(*shape, 3)
+        depth_m = decode_depth(msg.depth, msg.depth_encoding, msg.width, msg.height) * msg.depth_scale
+        rgb = decode_color(msg.color, msg.color_encoding, msg.width, msg.height)
         rows, cols = np.indices(shape)
         in_camera = np.stack([(cols - msg.cx) / msg.fx, (rows - msg.cy) / msg.fy, np.ones(shape)], axis=-1)
         rays = in_camera @ Rotation.from_quat(msg.orientation).as_matrix().T

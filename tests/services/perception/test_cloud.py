@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from ait import msgs
 from ait.pinhole import Intrinsics
 from services.camera.service import frame_message
 from services.perception.cloud import BadFrame, decode_frame, points_from_depth
@@ -10,7 +11,8 @@ from tests.services.perception.conftest import TABLE, joint_angles
 
 
 def fields(msg) -> dict:
-    names = ("width", "height", "fx", "fy", "cx", "cy", "position", "orientation", "depth_scale", "depth")
+    names = ("width", "height", "fx", "fy", "cx", "cy", "position", "orientation", "depth_scale", "depth",
+             "depth_encoding")
     return {name: getattr(msg, name) for name in names}
 
 
@@ -57,6 +59,8 @@ def good_fields() -> dict:
 @pytest.mark.parametrize("change, reason", [
     (dict(depth=b"\x00" * 23), "depth has 23 bytes; a 4x3 uint16 image has 24"),
     (dict(depth=b"\x00" * 24), "no reading"),
+    (dict(depth=b"not deflated", depth_encoding=msgs.camera_rgbd_t.DEPTH_ZLIB), "depth does not inflate"),
+    (dict(depth_encoding=7), "unknown depth encoding 7"),
     (dict(fx=float("nan")), "intrinsics"),
     (dict(fy=0.0), "positive focal lengths"),
     (dict(width=0), "image size 0x3"),

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from ait import msgs
+from ait.images import decode_depth
 from ait.robot.description import load_description
 from ait.runtime import Lockstep
 from services.camera import Camera
@@ -161,12 +162,17 @@ class Replay:
         return host.state, host.detail
 
 
+def with_depth(frame: msgs.camera_rgbd_t, units: np.ndarray) -> None:
+    frame.depth_encoding, frame.depth = msgs.camera_rgbd_t.DEPTH_RAW, units.astype("<u2").tobytes()
+    frame.depth_size = len(frame.depth)
+
+
 def no_readings(frame: msgs.camera_rgbd_t) -> None:
-    frame.depth = bytes(frame.depth_size)
+    with_depth(frame, np.zeros(frame.width * frame.height))
 
 
 def a_wall_1m_away(frame: msgs.camera_rgbd_t) -> None:
-    frame.depth = np.full(frame.width * frame.height, 1000, "<u2").tobytes()
+    with_depth(frame, np.full(frame.width * frame.height, 1000))
 
 
 def no_focal_length(frame: msgs.camera_rgbd_t) -> None:
@@ -174,6 +180,9 @@ def no_focal_length(frame: msgs.camera_rgbd_t) -> None:
 
 
 def too_narrow(frame: msgs.camera_rgbd_t) -> None:
+    """Raw depth, whose size validation checks against the image's (a deflated one is the service's
+    to refuse)."""
+    with_depth(frame, decode_depth(frame.depth, frame.depth_encoding, frame.width, frame.height))
     frame.width -= 1
 
 
