@@ -220,10 +220,12 @@ class Soak:
         started, started_us, cpu_s = time.monotonic(), wall_utime(), session_cpu_s(self.launcher.pid)
         self.log = newest_log(self.project_dir / "logs")
         log_bytes = self.log.stat().st_size if self.log else 0
-        objects = _cycle(self.args.objects)
+        objects, block_ends_at = _cycle(self.args.objects), 0
         while time.monotonic() < started + self.args.minutes * 60 and self.launcher.poll() is None:
-            if self.experimenter is None or self.experimenter.poll() is not None:
-                self.experimenter = self._block(next(objects))
+            exited = self.experimenter is not None and self.experimenter.poll() is not None
+            if self.seen.trials_ended >= block_ends_at or exited:  # it stays up when its block is done
+                self._end_block()
+                self.experimenter, block_ends_at = self._block(next(objects)), self.seen.trials_ended + self.args.trials
             self._handle()
         measured_s = time.monotonic() - started
         self.span_us = (started_us, wall_utime())
@@ -231,9 +233,7 @@ class Soak:
         self.log_mb_s = (self.log.stat().st_size - log_bytes) / measured_s / 1e6 if self.log else None
 
     def stop(self) -> None:
-        if self.experimenter is not None and self.experimenter.poll() is None:
-            self.experimenter.terminate()
-            self.experimenter.wait(timeout=10)
+        self._end_block()
         if self.launcher.poll() is None:
             os.killpg(self.launcher.pid, signal.SIGINT)
         self.launcher.wait(timeout=60)
@@ -256,6 +256,11 @@ class Soak:
     def _handle(self) -> None:
         if select.select([self.lc.fileno()], [], [], 0.05)[0]:
             self.lc.handle()
+
+    def _end_block(self) -> None:
+        if self.experimenter is not None and self.experimenter.poll() is None:
+            self.experimenter.terminate()
+            self.experimenter.wait(timeout=10)
 
     def _block(self, obj: str) -> subprocess.Popen:
         """The experimenter for one block of ARAT trials with ``obj``, on the rig's config."""
