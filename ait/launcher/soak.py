@@ -52,7 +52,7 @@ class Observed:
     cpu_shares: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
     task_windows: dict[tuple[str, str], list] = field(default_factory=lambda: defaultdict(list))
     gc_pause_ms: Counter = field(default_factory=Counter)  # service -> its longest collection pause
-    handler_p99_ms: Counter = field(default_factory=Counter)  # (service, handler) -> its worst window's p99
+    handler_ms: Counter = field(default_factory=Counter)  # (service, handler, p99 or max) -> the worst window's
     _safety: int = WAM.SAFETY_IDLE
 
     def on_message(self, channel: str, data: bytes, arrival_us: int) -> None:
@@ -76,9 +76,10 @@ class Observed:
                 self.cpu_shares[beat.name].append(metrics["cpu_share"])
             self.gc_pause_ms[beat.name] = max(self.gc_pause_ms[beat.name], metrics.get("gc_pause_max_ms", 0.0))
             for name, value in metrics.items():
-                if name.endswith("_ms_p99"):
-                    key = (beat.name, name.removesuffix("_ms_p99"))
-                    self.handler_p99_ms[key] = max(self.handler_p99_ms[key], value)
+                handler, _, figure = name.rpartition("_ms_")
+                if figure in ("p99", "max"):
+                    key = (beat.name, handler, figure)
+                    self.handler_ms[key] = max(self.handler_ms[key], value)
             for task in beat.tasks:
                 self.task_windows[beat.name, task.name].append(task)
 
@@ -112,9 +113,10 @@ def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s
                      f"min {rates.min():.0f}")
     servo = seen.hops.latencies_us["WAM_STATE", "WAM_COMMAND"]
     lines.append(f"servo step (a WAM_STATE to the WAM_COMMAND computed from it): {percentiles_ms(servo)}")
-    if ("servo", "on_wam_state") in seen.handler_p99_ms:
-        lines.append(f"  of which the servo's own handler (worst 1 s window's p99): "
-                     f"{seen.handler_p99_ms['servo', 'on_wam_state']:.2f} ms")
+    if ("servo", "on_wam_state", "max") in seen.handler_ms:
+        lines.append(f"  of which the servo's own handler: worst 1 s window's p99 "
+                     f"{seen.handler_ms['servo', 'on_wam_state', 'p99']:.2f} ms, longest "
+                     f"{seen.handler_ms['servo', 'on_wam_state', 'max']:.2f} ms")
     for (service, task), windows in sorted(seen.task_windows.items()):
         if service == "emulator" and task == "step":
             lines.append(f"emulator step lateness (1 s windows of its heartbeats): p50 "

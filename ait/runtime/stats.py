@@ -52,10 +52,11 @@ class HandlerStats:
     duration_s: list[float] = field(default_factory=list)
 
     def report(self) -> dict[str, float]:
-        """The interval's p50 and p99 in ms, as heartbeat metrics, then a fresh interval."""
-        p50, p99, _ = _p50_p99_max(self.duration_s)
+        """The interval's p50, p99 and max in ms, as heartbeat metrics, then a fresh interval."""
+        p50, p99, longest = _p50_p99_max(self.duration_s)
         self.duration_s.clear()
-        return {f"{self.name}_ms_p50": 1e3 * p50, f"{self.name}_ms_p99": 1e3 * p99}
+        return {f"{self.name}_ms_p50": 1e3 * p50, f"{self.name}_ms_p99": 1e3 * p99,
+                f"{self.name}_ms_max": 1e3 * longest}
 
 
 def _p50_p99_max(samples: list[float]) -> tuple[float, float, float]:
