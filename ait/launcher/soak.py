@@ -1,5 +1,5 @@
 """``ait rig soak``: the rig in real time for minutes, with the experimenter's ARAT blocks, and what
-a lab needs to trust it: WAM_STATE's rate at a listener, the servo's step latency, the emulator's
+a lab needs to trust it: WAM_STATE's rate at the logger, the servo's step latency, the emulator's
 lateness and overruns, arm faults by cause, CPU per service, the log's growth, latency per hop and
 the trials' outcomes.
 
@@ -29,9 +29,10 @@ import numpy as np
 from ait import msgs
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm
+from ait.study.protocols import PROTOCOLS
 from ait.tools.latency import TYPES, Hops, hop_figures, table
 
-ARAT_OBJECTS = ("cube_25mm", "cube_50mm", "cube_75mm", "cube_100mm", "ball_75mm")
+ARAT_OBJECTS = PROTOCOLS["arat"].objects
 WAM = msgs.wam_state_t
 FAULTS = {WAM.SAFETY_FAULT_VELOCITY: "velocity", WAM.SAFETY_FAULT_TIMEOUT: "watchdog",
           WAM.SAFETY_FAULT_TORQUE: "torque"}
