@@ -10,6 +10,7 @@ import logging
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from io import BytesIO
 
 import numpy as np
 
@@ -119,14 +120,8 @@ class ServiceHost:
         msg_type, handler = self._handlers[channel]
         if data[:8] != msg_type._get_packed_fingerprint():
             return self._reject(channel, "wrong fingerprint", now)
-        try:
-            msg = msg_type.decode(data)
-            # the generated decoders accept a payload cut inside its last string: only a payload
-            # that is exactly the encoding of what it decodes to is whole
-            well_formed = msg.encode() == data
-        except Exception:
-            well_formed = False
-        if not well_formed:
+        msg = _decode_whole(msg_type, data)
+        if msg is None:
             return self._reject(channel, "truncated or malformed", now)
         try:
             validate(msg)
@@ -213,6 +208,23 @@ class ServiceHost:
         if self.state == msgs.heartbeat_t.STATE_RUNNING and new_errors:
             return msgs.heartbeat_t.STATE_DEGRADED, f"{new_errors} handler errors since the last heartbeat"
         return self.state, self.detail
+
+
+def _decode_whole(msg_type: type, data: bytes):
+    """The message ``data`` encodes, or None unless it decodes and is exactly as long as its encoding.
+
+    The generated decoders read a string or byte array cut short without complaint, and ignore
+    trailing bytes: decoding with one byte more than the payload tells both apart from a whole
+    message, which ends exactly at that byte, at the cost of one copy (re-encoding to compare costs
+    as much as the decoding did).
+    """
+    buf = BytesIO(data + b"\0")
+    buf.seek(8)  # the fingerprint, already checked
+    try:
+        msg = msg_type._decode_one(buf)
+    except Exception:
+        return None
+    return msg if buf.tell() == len(data) else None
 
 
 def _queue_length(item: Input) -> int:

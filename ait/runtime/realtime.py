@@ -77,13 +77,15 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     queue = [_Due(start, order, timer) for order, timer in enumerate(host.timers)]
     heapq.heapify(queue)
     bus_fd = lc.fileno()
+    waiting_on = [bus_fd, stop.fd]
     while not stop.requested:
-        _drain(lc, bus_fd)
         due = queue[0]
         wait_s = (due.deadline_ns - time.monotonic_ns()) / 1e9
         if wait_s > 0:
-            select.select([bus_fd, stop.fd], [], [], min(wait_s, _MAX_WAIT_S))
+            if bus_fd in select.select(waiting_on, [], [], min(wait_s, _MAX_WAIT_S))[0]:
+                lc.handle()  # a message is waiting: this does not block
             continue
+        _drain(lc, bus_fd)
         _fire(due)
         heapq.heapreplace(queue, due)
     host.stop(wall_utime())

@@ -101,3 +101,14 @@ def test_reject_logging_is_throttled_to_one_line_per_channel_and_reason_per_seco
     lines = [r.getMessage() for r in caplog.records if "dropped" in r.getMessage()]
     assert len(lines) == 2
     assert "499 more since the last report" in lines[1]
+
+
+def test_a_payload_is_whole_only_when_it_ends_exactly_where_its_encoding_does():
+    from ait.runtime.host import _decode_whole
+
+    whole = user_command(7, vx=0.1, source="decoder").encode()
+    assert _decode_whole(msgs.user_command_t, whole).source == "decoder"
+    assert _decode_whole(msgs.user_command_t, whole[:-1]) is None  # cut inside the last string
+    assert _decode_whole(msgs.user_command_t, whole[:-8]) is None
+    assert _decode_whole(msgs.user_command_t, whole + b"\0") is None  # trailing bytes
+    assert _decode_whole(msgs.user_command_t, whole[:20]) is None  # cut inside a fixed field
