@@ -5,6 +5,13 @@ The copy never simulates: before each frame the joints and the objects are put w
 say they are, so it shows what is, not what physics of its own would make of it. It takes plain
 arrays and tuples, so it can be driven and tested without the bus. An object with several links
 (a door) shows its links at zero angles: SIM_TRUTH carries only the object frame.
+
+Rendering costs in proportion to what covers the picture, and most of it stands still (the table
+takes a third of a frame, the robot's base another): the base and the objects whose pose did not
+change since the last frame are drawn once into a background, kept while they stay where they are,
+and each frame draws only the arm and what moves, over it, pixel by pixel by depth. With no shadows
+a surface's shade depends on nothing else in the scene, so the picture is the one drawing
+everything at once would give.
 """
 
 from collections.abc import Iterable, Sequence
@@ -62,6 +69,12 @@ class _Body:
     id: int
 
 
+@dataclass(frozen=True)
+class _Drawing:
+    buffer: np.ndarray  # (height, width) OpenGL depth buffer: 1.0 at the far plane
+    rgba: np.ndarray  # (height, width, 4) uint8
+
+
 class Mirror:
     """The scene as one fixed camera sees it. ``bodies`` holds the objects shown by name,
     ``refused`` the type of each object that cannot be shown."""
@@ -77,6 +90,10 @@ class Mirror:
         self._joints = (*self.robot.arm_joints, *(self.robot.joints[name] for name in hand))
         self.bodies: dict[str, _Body] = {}
         self.refused: dict[str, str] = {}
+        self._shapes = {self.robot.body: _visual_shapes(self.client, self.robot.body)}
+        self._poses: dict[str, tuple] = {}
+        self._still: set[str] = set()  # objects whose pose is the one they had at the last frame
+        self._background: tuple[tuple, _Drawing] | None = None  # (the still objects' poses, the drawing)
 
     def close(self) -> None:
         pybullet.disconnect(self.client)
@@ -94,15 +111,22 @@ class Mirror:
         for name, body in list(self.bodies.items()):
             if name not in reported or reported[name].type != body.type:
                 pybullet.removeBody(body.id, physicsClientId=self.client)
-                del self.bodies[name]
+                del self.bodies[name], self._poses[name], self._shapes[body.id]
         self.refused = {name: type_name for name, type_name in self.refused.items()
                         if name in reported and reported[name].type == type_name}
+        self._still = set()
         refusals = []
         for obj in reported.values():
+            pose = (tuple(obj.position_m), tuple(obj.orientation))
             if obj.name in self.bodies:
-                builder.place(self.client, self.bodies[obj.name].id, obj.position_m, obj.orientation)
+                if pose == self._poses[obj.name]:
+                    self._still.add(obj.name)
+                else:
+                    builder.place(self.client, self.bodies[obj.name].id, obj.position_m, obj.orientation)
             elif obj.name not in self.refused and (refusal := self._build(obj)):
                 refusals.append(refusal)
+            if obj.name in self.bodies:
+                self._poses[obj.name] = pose
         return refusals
 
     def _build(self, obj: ObjectPose) -> Refusal | None:
@@ -112,18 +136,64 @@ class Mirror:
         except ModelLibraryError as exc:
             self.refused[obj.name] = obj.type
             return Refusal(obj.name, obj.type, str(exc))
-        self.bodies[obj.name] = _Body(obj.type, builder.spawn(self.client, model, obj.position_m, obj.orientation))
+        body = builder.spawn(self.client, model, obj.position_m, obj.orientation)
+        self.bodies[obj.name] = _Body(obj.type, body)
+        self._shapes[body] = _visual_shapes(self.client, body)
         return None
 
     def render(self) -> Picture:
         """What the camera sees; where nothing was drawn (the far plane) the depth is 0, as from a
         sensor that gets no return."""
+        arm, base = [], []  # the robot's base never moves: it belongs to the background
+        for shape in self._shapes[self.robot.body]:
+            (base if shape.link == -1 else arm).append(shape)
+        still = sorted(self._still)
+        moving = arm + [shape for name, body in self.bodies.items() if name not in self._still
+                        for shape in self._shapes[body.id]]
+        background = base + [shape for name in still for shape in self._shapes[self.bodies[name].id]]
+        shows = tuple((name, self._poses[name]) for name in still)
+        if self._background is None or self._background[0] != shows:
+            self._background = (shows, self._draw(hidden=moving))
+        front = self._draw(hidden=background)
+        behind = self._background[1]
+        nearer = front.buffer < behind.buffer
+        buffer = np.where(nearer, front.buffer, behind.buffer)
+        rgb = np.where(nearer[..., None], front.rgba[:, :, :3], behind.rgba[:, :, :3])
+        in_view = buffer < 1.0  # the far plane, where the buffer was cleared: nothing there
+        depth_m = np.where(in_view, depth_from_buffer(buffer, self.near_m, self.far_m), 0.0)
+        return Picture(depth_m, rgb)
+
+    def _draw(self, hidden: Sequence["_Shape"] = ()) -> _Drawing:
+        """The scene drawn without the ``hidden`` shapes (made transparent for the drawing: the tiny
+        renderer skips them)."""
+        for shape in hidden:
+            shape.recolour(self.client, (*shape.rgba[:3], 0.0))
         k = self.intrinsics
         _, _, rgba, buffer, _ = pybullet.getCameraImage(
             k.width, k.height, self._view_matrix, self._projection_matrix, renderer=pybullet.ER_TINY_RENDERER,
             flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
-        buffer = np.reshape(buffer, (k.height, k.width))
-        in_view = buffer < 1.0  # the far plane, where the buffer was cleared: nothing there
-        depth_m = np.where(in_view, depth_from_buffer(buffer, self.near_m, self.far_m), 0.0)
-        rgb = np.ascontiguousarray(np.reshape(np.asarray(rgba, np.uint8), (k.height, k.width, 4))[:, :, :3])
-        return Picture(depth_m, rgb)
+        for shape in hidden:
+            shape.recolour(self.client, shape.rgba)
+        return _Drawing(np.reshape(buffer, (k.height, k.width)),
+                        np.reshape(np.asarray(rgba, np.uint8), (k.height, k.width, 4)))
+
+
+class _Shape(NamedTuple):
+    """One visual shape of a body, and its colour."""
+
+    body: int
+    link: int  # -1: the base
+    index: int  # among the link's shapes
+    rgba: tuple[float, float, float, float]
+
+    def recolour(self, client: int, rgba: Sequence[float]) -> None:
+        pybullet.changeVisualShape(self.body, self.link, self.index, rgbaColor=rgba, physicsClientId=client)
+
+
+def _visual_shapes(client: int, body: int) -> list[_Shape]:
+    shapes, per_link = [], {}
+    for data in pybullet.getVisualShapeData(body, physicsClientId=client):
+        link = data[1]
+        per_link[link] = per_link.get(link, -1) + 1
+        shapes.append(_Shape(body, link, per_link[link], tuple(data[7])))
+    return shapes

@@ -26,17 +26,27 @@ class DepthNoise:
     def quantised(self, depth_m: np.ndarray) -> np.ndarray:
         """Depth rounded to the nearest representable disparity."""
         fb = self.focal_px * self.baseline_m
-        disparity = np.round(fb / depth_m / self.subpixel) * self.subpixel
-        return fb / disparity
+        disparity = fb / depth_m
+        disparity /= self.subpixel
+        np.round(disparity, out=disparity)
+        disparity *= self.subpixel
+        return np.divide(fb, disparity, out=disparity)
 
 
 def noisy_depth(depth_m: np.ndarray, noise: DepthNoise, rng: np.random.Generator) -> np.ndarray:
     """What the sensor reports for a perfect depth image; 0 where it reports nothing."""
-    depth = depth_m + rng.normal(size=depth_m.shape) * noise.sigma_per_m2 * depth_m ** 2
+    # in place, in the order of depth + normal * sigma * depth ** 2: the same values, fewer arrays
+    depth = rng.normal(size=depth_m.shape)
+    depth *= noise.sigma_per_m2
+    depth *= np.square(depth_m)
+    depth += depth_m
     valid = (depth_m >= noise.min_range_m) & (depth_m <= noise.max_range_m)
     valid &= ~_edges(depth_m, noise.edge_jump_m)
     valid &= rng.random(depth_m.shape) >= noise.dropout
-    return np.where(valid, noise.quantised(np.clip(depth, noise.min_range_m, None)), 0.0)
+    np.maximum(depth, noise.min_range_m, out=depth)
+    depth = noise.quantised(depth)
+    depth[~valid] = 0.0
+    return depth
 
 
 def _edges(depth_m: np.ndarray, jump_m: float) -> np.ndarray:

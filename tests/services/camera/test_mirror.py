@@ -12,7 +12,12 @@ from ait.model_library.pybullet_builder import object_pose
 from ait.pinhole import Intrinsics
 from ait.robot.links import ARM_JOINTS, INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
-from services.camera.optics import camera2world_from_look_at
+from services.camera.optics import (
+    camera2world_from_look_at,
+    depth_from_buffer,
+    opengl_projection_matrix,
+    opengl_view_matrix,
+)
 from tests.services.camera.conftest import NEUTRAL_RAD
 
 TABLE = ObjectPose("table", "table", (0.6, -0.25, -0.02), IDENTITY)
@@ -21,10 +26,13 @@ MYSTERY = ObjectPose("mystery", "no_such_type", (0.6, -0.2, 0.05), IDENTITY)
 QUARTER_TURN = (0.0, 0.0, math.sin(math.pi / 4), math.cos(math.pi / 4))
 
 
+CAMERA2WORLD = camera2world_from_look_at(np.array([-0.25, -0.25, 1.2]), np.array([0.5, -0.3, 0.0]))
+INTRINSICS = Intrinsics.from_fov(320, 240, math.radians(43.0))
+
+
 @pytest.fixture
 def mirror():
-    camera2world = camera2world_from_look_at(np.array([-0.25, -0.25, 1.2]), np.array([0.5, -0.3, 0.0]))
-    mirror = Mirror(Intrinsics.from_fov(320, 240, math.radians(43.0)), camera2world, 0.1, 4.0)
+    mirror = Mirror(INTRINSICS, CAMERA2WORLD, 0.1, 4.0)
     yield mirror
     mirror.close()
 
@@ -89,3 +97,27 @@ def test_where_nothing_is_in_view_the_depth_is_zero(mirror):
     robot = picture.depth_m > 0
     assert 0.05 < robot.mean() < 0.5
     assert np.all(picture.depth_m[robot] < 2.0), "the robot is within reach of the camera"
+
+
+def drawn_at_once(mirror: Mirror) -> tuple[np.ndarray, np.ndarray]:
+    """Depth and colour of the mirror's scene drawn in one go, everything shown."""
+    k = INTRINSICS
+    _, _, rgba, buffer, _ = pybullet.getCameraImage(
+        k.width, k.height, opengl_view_matrix(CAMERA2WORLD), opengl_projection_matrix(k, 0.1, 4.0),
+        renderer=pybullet.ER_TINY_RENDERER, flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=mirror.client)
+    buffer = np.reshape(buffer, (k.height, k.width))
+    depth = np.where(buffer < 1.0, depth_from_buffer(buffer, 0.1, 4.0), 0.0)
+    return depth, np.reshape(np.asarray(rgba, np.uint8), (k.height, k.width, 4))[:, :, :3]
+
+
+def test_the_picture_drawn_over_a_background_of_what_stands_still_is_the_one_drawn_at_once(mirror):
+    moved = CUBE._replace(position_m=(0.45, -0.1, 0.2), orientation=QUARTER_TURN)
+    frames = [[TABLE, CUBE], [TABLE, CUBE], [TABLE, CUBE], [TABLE, moved], [TABLE, moved], [TABLE], [CUBE]]
+    for step, objects in enumerate(frames):
+        mirror.pose_objects(objects)
+        mirror.pose_robot(np.add(NEUTRAL_RAD, 0.05 * step), HandAngles(0.1 * step, (0.3, 0.4, 0.5), (0.1, 0.1, 0.1)))
+        picture = mirror.render()
+        depth, rgb = drawn_at_once(mirror)
+        assert np.array_equal(picture.depth_m, depth), f"frame {step}"
+        assert np.array_equal(picture.rgb, rgb), f"frame {step}"
+    assert (picture.depth_m > 0).any() and (depth == 0).any()
