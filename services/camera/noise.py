@@ -52,10 +52,11 @@ def noisy_depth(depth_m: np.ndarray, noise: DepthNoise, rng: np.random.Generator
 def _edges(depth_m: np.ndarray, jump_m: float) -> np.ndarray:
     """Pixels with a 4-neighbour more than ``jump_m`` away in depth."""
     edges = np.zeros(depth_m.shape, bool)
-    vertical = np.abs(np.diff(depth_m, axis=0)) > jump_m
-    horizontal = np.abs(np.diff(depth_m, axis=1)) > jump_m
-    edges[1:] |= vertical
-    edges[:-1] |= vertical
-    edges[:, 1:] |= horizontal
-    edges[:, :-1] |= horizontal
+    for near, far in (((slice(1, None),), (slice(None, -1),)),  # vertical neighbours
+                      ((slice(None), slice(1, None)), (slice(None), slice(None, -1)))):  # horizontal
+        jump = np.subtract(depth_m[near], depth_m[far])
+        np.abs(jump, out=jump)
+        jumps = jump > jump_m
+        edges[near] |= jumps
+        edges[far] |= jumps
     return edges
