@@ -62,12 +62,14 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     rng = np.random.default_rng() if seed is None else service_rng(seed, service_cls.name)
     host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=rng,
                        pid=os.getpid(), measure_wall_time=True)
+    _tighten_timer_slack()
+    # before the first subscription starts LCM's receive thread, which inherits the priority: a
+    # loop's messages must not wait for a thread that every other process can run before
+    scheduling = raise_priority(service_cls.realtime_priority) if service_cls.realtime_priority else None
     for sub in host.subscriptions:
         lc.subscribe(sub.channel, lambda channel, data: host.deliver(channel, data, wall_utime())
                      ).set_queue_capacity(sub.queue)
     stop = _StopOnSignal()
-    _tighten_timer_slack()
-    scheduling = raise_priority(service_cls.realtime_priority) if service_cls.realtime_priority else None
     host.start(wall_utime())
     _watch_garbage_collection(host.ctx.metrics)
     if scheduling is not None:

@@ -2,9 +2,12 @@
 allows it (root, CAP_SYS_NICE or an ``rtprio`` limit: compose.yaml's ``cap_add`` and ``ulimits``),
 else a raised nice, else as it was; the service logs and reports which it got.
 
-A FIFO process runs before every normal one whenever it is ready, so the 500 Hz loops keep their
-deadlines while the camera and perception take the rest of the machine; the kernel's real-time
-throttling (``sched_rt_runtime_us``) still leaves the others 5 % of each core if one spins.
+The priority is a thread's: a process asks for it before LCM starts its receive thread, which
+inherits it (the loop waits on that thread for every message; left a normal thread, it waited
+behind the camera and perception, and the arm's watchdog fired with the bus on time). A FIFO thread
+runs before every normal one whenever it is ready, so the 500 Hz loops keep their deadlines while
+the camera and perception take the rest of the machine; the kernel's real-time throttling
+(``sched_rt_runtime_us``) still leaves the others 5 % of each core if one spins.
 """
 
 import os
@@ -28,9 +31,26 @@ class Scheduling:
 
     @property
     def metrics(self) -> dict[str, float]:
-        """For the heartbeat: the FIFO priority (0: none) and the nice value."""
+        """For the heartbeat: the FIFO priority (0: none), the nice value, and how many of the
+        process's threads run at FIFO (the loop's and the bus's receive thread: 2)."""
         return {"rt_priority": float(self.priority if self.policy == "fifo" else 0),
-                "nice": float(os.getpriority(os.PRIO_PROCESS, 0))}
+                "nice": float(os.getpriority(os.PRIO_PROCESS, 0)),
+                "rt_threads": float(fifo_threads())}
+
+
+def fifo_threads() -> int:
+    """How many of this process's threads are SCHED_FIFO (0 where the system cannot tell)."""
+    try:
+        tids = [int(tid) for tid in os.listdir("/proc/self/task")]
+    except OSError:
+        return 0
+    count = 0
+    for tid in tids:
+        try:
+            count += os.sched_getscheduler(tid) == os.SCHED_FIFO
+        except OSError:  # the thread ended meanwhile
+            pass
+    return count
 
 
 def raise_priority(fifo_priority: int) -> Scheduling:

@@ -6,7 +6,9 @@ import sys
 
 import pytest
 
+from ait import msgs
 from ait.runtime.scheduling import Scheduling
+from tests.fixtures.bus import Heartbeats, metric, private_url, start_service, stop
 
 ASK = ("s = raise_priority(20); print(s.policy, s.priority, os.sched_getscheduler(0) == os.SCHED_FIFO, "
        "os.getpriority(os.PRIO_PROCESS, 0), s.why.replace(' ', '_') or '-')")
@@ -36,3 +38,20 @@ def test_what_was_got_is_described_for_the_log_and_the_heartbeat():
     assert scheduling.describe() == "nice -10 (SCHED_FIFO refused: Operation not permitted)"
     assert scheduling.metrics["rt_priority"] == 0.0
     assert Scheduling("fifo", 80).describe() == "SCHED_FIFO priority 80"
+
+
+@pytest.mark.network
+@pytest.mark.skipif(os.geteuid() != 0, reason="SCHED_FIFO needs root or CAP_SYS_NICE")
+def test_the_bus_receive_thread_runs_at_the_loop_priority():
+    """LCM hands every message to the loop through a thread of its own; left a normal thread, it
+    waited behind the camera and perception, and the arm's watchdog fired with the bus on time."""
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    service = start_service("tests.fixtures.services:PrioritisedPonger", url)
+    try:
+        assert heartbeats.wait_for(lambda hb: metric(hb.get("prioritised_ponger"), "rt_threads") > 0, timeout_s=15)
+        beat = heartbeats.latest["prioritised_ponger"]
+        assert beat.state == msgs.heartbeat_t.STATE_RUNNING
+        assert (metric(beat, "rt_priority"), metric(beat, "rt_threads")) == (10, 2), "the loop's and the bus's"
+    finally:
+        assert stop(service) == 0
