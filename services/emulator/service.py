@@ -63,6 +63,8 @@ class Emulator(Service):
             damping_nm_s=p.shorted_damping_factor * limits.torque_nm / limits.velocity_rad_s))
         self.hand = BarrettHand(hand_params(self.world.description.hand))
         self.commanded, self.commanded_utime = np.zeros(7), 0
+        self.last_state_utime = self.last_state_before_reset = 0
+        self.ctx.metrics.update(stale_commands=0)
         self.world.reset(p.scene, p.start_pose)
 
     def stop(self, now: int) -> None:
@@ -71,6 +73,11 @@ class Emulator(Service):
     # --- hardware channels ----------------------------------------------------------------------
 
     def on_wam_command(self, msg: msgs.wam_command_t, now: int) -> None:
+        if 0 < msg.state_utime <= self.last_state_before_reset:
+            # computed for the arm as it was before a reset moved it: applied (and activating the
+            # idle arm) to the arm where it is now, its torques flung it into an over-speed fault
+            self.ctx.metrics["stale_commands"] += 1
+            return
         torque = np.asarray(msg.torque)
         self.safety.on_command(now, torque, msg.reset_fault)
         if not msg.reset_fault:
@@ -87,6 +94,7 @@ class Emulator(Service):
         self.world.step(motors, self.hand)
         q, qd = self.world.arm_state()
         self.ctx.publish("WAM_STATE", self._wam_state(now, q, qd, motors.torque_nm, applied_utime))
+        self.last_state_utime = now
         self.ctx.publish("WAM_FT", self._wam_ft(now))
 
     def publish_hand(self, now: int, dt: float) -> None:
@@ -131,6 +139,7 @@ class Emulator(Service):
             self.safety = Safety(self.safety.limits)
             self.hand = BarrettHand(self.hand.params)
             self.commanded, self.commanded_utime = np.zeros(7), 0
+            self.last_state_before_reset = self.last_state_utime
         elif msg.op == OP_SPAWN:
             self.world.spawn(msg.name, msg.type, *pose)
         elif msg.op == OP_REMOVE:

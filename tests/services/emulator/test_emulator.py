@@ -123,3 +123,30 @@ def test_the_gui_without_a_display_is_refused_at_start(monkeypatch):
         sim.add(Emulator, EmulatorParams(gui=True))
         with pytest.raises(RuntimeError, match="needs a display"):
             sim.start()
+
+
+def test_a_command_computed_before_a_reset_is_not_applied_to_the_arm_the_reset_moved(rig_with):
+    """In real time the servo's answer to the last state before a reset arrives after it: applied to
+    the arm at its new pose (and activating it), those torques faulted it for over-speed."""
+    from tests.services.emulator.test_grasp import sim_control
+
+    rig = rig_with(NEUTRAL, JointHold)
+    rig.others[0].target = DESCRIPTION.arm.neutral_rad
+    rig.sim.run_for(0.5)
+    before_reset = rig.last("WAM_STATE")
+    assert before_reset.safety == ACTIVE
+    rig.others[0].silent = True
+    rig.sim.publish("SIM_CONTROL", sim_control(msgs.sim_control_t.OP_RESET))
+    stale = command((0, 0, 0, 0, 0, 0, 6.0))  # full torque on the wrist twist
+    stale.state_utime = before_reset.utime
+    for _ in range(20):
+        rig.sim.publish("WAM_COMMAND", stale)
+        rig.sim.run_for(0.002)
+    after = rig.last("WAM_STATE")
+    assert after.safety == IDLE and abs(after.velocity[6]) < 0.1, "the wrist was not spun up"
+    assert rig.emulator.ctx.metrics["stale_commands"] == 20
+    fresh = command()
+    fresh.state_utime = after.utime
+    rig.sim.publish("WAM_COMMAND", fresh)
+    rig.sim.run_for(0.002)
+    assert rig.last("WAM_STATE").safety == ACTIVE, "a command computed after the reset activates the arm"
