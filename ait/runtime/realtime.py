@@ -29,7 +29,7 @@ import numpy as np
 
 from ait.runtime.host import ServiceHost, Timer
 from ait.runtime.lockstep import service_rng
-from ait.runtime.scheduling import raise_priority
+from ait.runtime.scheduling import lower_priority, raise_priority
 from ait.runtime.service import Service
 from ait.runtime.transport import open_lcm
 
@@ -65,7 +65,8 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     _tighten_timer_slack()
     # before the first subscription starts LCM's receive thread, which inherits the priority: a
     # loop's messages must not wait for a thread that every other process can run before
-    scheduling = raise_priority(service_cls.realtime_priority) if service_cls.realtime_priority else None
+    scheduling = (raise_priority(service_cls.realtime_priority) if service_cls.realtime_priority
+                  else lower_priority() if service_cls.background else None)
     for sub in host.subscriptions:
         lc.subscribe(sub.channel, lambda channel, data: host.deliver(channel, data, wall_utime())
                      ).set_queue_capacity(sub.queue)

@@ -1,6 +1,7 @@
-"""A control loop's process scheduled as on a real control computer: SCHED_FIFO where the system
-allows it (root, CAP_SYS_NICE or an ``rtprio`` limit: compose.yaml's ``cap_add`` and ``ulimits``),
-else a raised nice, else as it was; the service logs and reports which it got.
+"""Processes scheduled as on a real control computer. A control loop asks for SCHED_FIFO where the
+system allows it (root, CAP_SYS_NICE or an ``rtprio`` limit: compose.yaml's ``cap_add`` and
+``ulimits``), else a raised nice, else stays as it was; a background service (vision) lowers its
+nice, so that the user's commands go first on a busy machine. Each logs and reports what it got.
 
 The priority is a thread's: a process asks for it before LCM starts its receive thread, which
 inherits it (the loop waits on that thread for every message; left a normal thread, it waited
@@ -14,6 +15,7 @@ import os
 from dataclasses import dataclass
 
 NICE_FALLBACK = -10  # when FIFO is refused: above every normal process of the rig
+BACKGROUND_NICE = 10  # a background service's: about 1/90 of a core's share beside a normal process
 
 
 @dataclass(frozen=True)
@@ -51,6 +53,12 @@ def fifo_threads() -> int:
         except OSError:  # the thread ended meanwhile
             pass
     return count
+
+
+def lower_priority() -> Scheduling:
+    """Nice ``BACKGROUND_NICE``, which any process may take."""
+    os.setpriority(os.PRIO_PROCESS, 0, BACKGROUND_NICE)
+    return Scheduling("nice", BACKGROUND_NICE)
 
 
 def raise_priority(fifo_priority: int) -> Scheduling:

@@ -97,6 +97,9 @@ class Service:
     periodic: ClassVar[tuple[Periodic, ...]] = ()
     # in real time, the SCHED_FIFO priority (1..99) its process asks for: a control loop's; 0: none
     realtime_priority: ClassVar[int] = 0
+    # in real time, runs below every other service whenever both are ready (vision: its frames may
+    # wait a few milliseconds, the user's commands and the arm's control may not)
+    background: ClassVar[bool] = False
 
     def __init__(self, params, ctx: Context):
         self.params = params

@@ -67,6 +67,7 @@ class Camera(Service):
     """RGB-D camera on the robot's neck: renders the scene the emulator reports at 10 Hz."""
 
     name = "camera"
+    background = True  # its frames may wait for the user's commands and the arm's control
     Params = CameraParams
     inputs = (
         Input("WAM_STATE", "on_wam_state"),

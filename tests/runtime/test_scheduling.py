@@ -55,3 +55,17 @@ def test_the_bus_receive_thread_runs_at_the_loop_priority():
         assert (metric(beat, "rt_priority"), metric(beat, "rt_threads")) == (10, 2), "the loop's and the bus's"
     finally:
         assert stop(service) == 0
+
+
+@pytest.mark.network
+def test_a_background_service_runs_below_the_others_and_says_so():
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    service = start_service("tests.fixtures.services:BackgroundPonger", url)
+    try:
+        assert heartbeats.wait_for(lambda hb: "nice" in hb.get("background_ponger", msgs.heartbeat_t()).metric_names,
+                                   timeout_s=15)
+        beat = heartbeats.latest["background_ponger"]
+        assert (metric(beat, "nice"), metric(beat, "rt_priority")) == (10, 0)
+    finally:
+        assert stop(service) == 0
