@@ -1,19 +1,21 @@
-# The rig as containers, one per service:
+# The rig as containers, one per service, as project ait-rig:
 #
-#     docker compose up --build
+#     scripts/containers up
 #
-# Without Docker, `ait rig up` runs the same commands with the same environment as local processes.
+# which makes the image first (a local Debian base, BuildKit, the host's CA bundle for pip: see
+# docs/containers.md), then runs `docker compose -p ait-rig up` (v2) or `docker-compose -p ait-rig
+# up` (Debian's 1.29: this file keeps to what both read, hence no top-level `name:`). Without Docker,
+# `ait rig up` runs the same commands with the same environment as local processes.
 # Every service uses the host's network: LCM's UDP multicast with ttl=0 does not cross a Docker
-# bridge. To spread the rig over a lab's machines, give every host the same URL with ttl=1:
+# bridge, and the rig's machines have none. To spread the rig over a lab's machines, give every host
+# the same URL with ttl=1:
 #
-#     LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=1' docker compose up
+#     LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=1' scripts/containers up
 #
 # Each service reads its parameters from its section of the rig config, config/rig.yaml unless
 # AIT_RIG_CONFIG names another file under config/ (mounted at /rig/config):
 #
-#     AIT_RIG_CONFIG=config/mine.yaml docker compose up
-
-name: ait-rig
+#     AIT_RIG_CONFIG=config/mine.yaml scripts/containers up
 
 x-environment: &environment
   LCM_DEFAULT_URL: ${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
@@ -21,7 +23,9 @@ x-environment: &environment
   PYTHONUNBUFFERED: "1"  # lines reach the merged output as they are written
 
 x-service: &service
-  build: .
+  build:  # BuildKit only (the CA secret); scripts/containers builds it, with the secret and the base
+    context: .
+    network: host
   image: ait-rig
   network_mode: host
   restart: unless-stopped
@@ -30,12 +34,15 @@ x-service: &service
     - ./config:/rig/config:ro
 
 # the 500 Hz loops (the hardware's and the servo's) ask for SCHED_FIFO; each falls back to nice, and
-# says so in its log and heartbeat, without it
+# says so in its log and heartbeat, without it. Root in the container with CAP_SYS_NICE needs no
+# rtprio limit (and raising one needs CAP_SYS_RESOURCE, which some hosts' root lacks). A kernel with
+# cgroup v1 real-time group scheduling also needs real-time time for the two containers: dockerd
+# --cpu-rt-runtime=950000 and compose.rt.yaml (scripts/containers does both)
 x-realtime: &realtime
   cap_add: [SYS_NICE]
-  ulimits:
-    rtprio: 99
 
+# each healthcheck is an `ait health` process in the container (about 0.3 s of CPU): every 30 s, so
+# that the ten of them take 9 % of a core, not 27 %
 services:
   logger:
     <<: *service
@@ -51,8 +58,8 @@ services:
     command: ["ait", "run", "emulator"]
     healthcheck:
       test: ["CMD", "ait", "health", "emulator", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 10s
       retries: 3
 
@@ -62,8 +69,8 @@ services:
     command: ["ait", "run", "servo"]
     healthcheck:
       test: ["CMD", "ait", "health", "servo", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 10s
       retries: 3
 
@@ -74,8 +81,8 @@ services:
     command: ["ait", "run", "assist"]
     healthcheck:
       test: ["CMD", "ait", "health", "assist", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 5s
       retries: 3
 
@@ -85,8 +92,8 @@ services:
     command: ["ait", "run", "camera"]
     healthcheck:
       test: ["CMD", "ait", "health", "camera", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 10s
       retries: 3
 
@@ -97,8 +104,8 @@ services:
     command: ["ait", "run", "perception"]
     healthcheck:
       test: ["CMD", "ait", "health", "perception", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 30s
       retries: 3
 
@@ -107,8 +114,8 @@ services:
     command: ["ait", "run", "monitor"]
     healthcheck:
       test: ["CMD", "ait", "health", "monitor", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 5s
       retries: 3
 
@@ -123,8 +130,8 @@ services:
       - ./decoders:/rig/decoders:ro
     healthcheck:
       test: ["CMD", "ait", "health", "decoder", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 10s
       retries: 3
 
@@ -136,8 +143,8 @@ services:
     command: ["ait", "run", "subject"]
     healthcheck:
       test: ["CMD", "ait", "health", "subject", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 10s
       retries: 3
 
@@ -153,8 +160,8 @@ services:
       - ./teleop:/rig/teleop:ro
     healthcheck:
       test: ["CMD", "ait", "health", "teleop", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 5s
       retries: 3
 
@@ -168,8 +175,8 @@ services:
     command: ["ait", "run", "sim_objects"]
     healthcheck:
       test: ["CMD", "ait", "health", "sim_objects", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 5s
       retries: 3
 
@@ -182,7 +189,7 @@ services:
     command: ["ait", "run", "trials"]
     healthcheck:
       test: ["CMD", "ait", "health", "trials", "--timeout-s", "3"]
-      interval: 10s
-      timeout: 5s
+      interval: 30s
+      timeout: 10s
       start_period: 5s
       retries: 3

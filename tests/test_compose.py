@@ -3,6 +3,8 @@
 import argparse
 import json
 import re
+import shutil
+import subprocess
 from pathlib import Path
 
 import jsonschema
@@ -89,3 +91,26 @@ def test_every_running_service_is_checked_by_its_own_heartbeat(document):
         assert test[:2] == ["CMD", "ait"], f"{name}: healthcheck {test}"
         check = parser.parse_args(test[2:])
         assert (check.command, check.name) == ("health", name)
+
+
+def test_the_file_keeps_to_what_compose_1_29_reads(document):
+    # Debian bookworm's docker-compose 1.29 refuses a top-level `name:` ("does not match any of the
+    # regexes: '^x-'"); scripts/containers names the project instead (-p ait-rig)
+    assert set(document) <= {"services", "volumes", "networks", "secrets", "configs"} | \
+        {key for key in document if key.startswith("x-")}
+
+
+def test_the_real_time_override_names_only_the_500_hz_loops(document):
+    override = yaml.safe_load((REPO / "compose.rt.yaml").read_text())
+    assert set(override) == {"services"}
+    assert set(override["services"]) == {"emulator", "servo"}
+    assert all("cap_add" in document["services"][name] for name in override["services"])
+
+
+@pytest.mark.skipif(not shutil.which("docker-compose"), reason="no docker-compose (Debian's 1.29) here")
+@pytest.mark.parametrize("files", [["compose.yaml"], ["compose.yaml", "compose.rt.yaml"]])
+def test_docker_compose_1_29_accepts_the_files(files):
+    run = subprocess.run(["docker-compose", "-p", "ait-rig", *(a for f in files for a in ("-f", str(REPO / f))),
+                          "--profile", "teleop", "--profile", "sim", "config", "-q"],
+                         capture_output=True, text=True, cwd=REPO)
+    assert run.returncode == 0, run.stderr
