@@ -3,8 +3,13 @@
 Takes plain arguments rather than the LCM type, so that the stages run on any source of frames
 (the mirror in tests, a log, a driver). A frame that cannot be used raises :class:`BadFrame`
 with the reason, for the service to skip and count it.
+
+Every pixel's ray in the world depends only on the camera (intrinsics and pose), which does not
+change from frame to frame: the rays are worked out once per camera and kept (a few cameras), so
+that a frame's points cost one multiply-add per pixel with a reading.
 """
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -66,8 +71,22 @@ def points_from_depth(depth_m: np.ndarray, intrinsics: Intrinsics,
     """World points (N, 3) of the pixels with a reading, and those pixels' flat indices (N,)
     into the row-major image, so that later stages can go back to the image."""
     pixels = np.flatnonzero(depth_m)
-    rows, cols = np.divmod(pixels, intrinsics.width)
     z = depth_m.reshape(-1)[pixels]
-    in_camera = np.column_stack([(cols - intrinsics.cx) * (z / intrinsics.fx),
-                                 (rows - intrinsics.cy) * (z / intrinsics.fy), z])
-    return in_camera @ camera2world[:3, :3].T + camera2world[:3, 3], pixels
+    return world_rays(intrinsics, camera2world)[pixels] * z[:, None] + camera2world[:3, 3], pixels
+
+
+def world_rays(intrinsics: Intrinsics, camera2world: np.ndarray) -> np.ndarray:
+    """(height * width, 3) each pixel's ray in the world frame, row-major, scaled so that the point
+    at depth z (along the optical axis) is the camera's position plus z times it; read-only, and
+    kept for the last few cameras."""
+    return _world_rays(intrinsics, np.asarray(camera2world, float)[:3, :3].tobytes())
+
+
+@functools.lru_cache(maxsize=4)
+def _world_rays(intrinsics: Intrinsics, rotation: bytes) -> np.ndarray:
+    rows, cols = np.divmod(np.arange(intrinsics.width * intrinsics.height), intrinsics.width)
+    in_camera = np.column_stack([(cols - intrinsics.cx) / intrinsics.fx, (rows - intrinsics.cy) / intrinsics.fy,
+                                 np.ones(cols.size)])
+    rays = in_camera @ np.frombuffer(rotation).reshape(3, 3).T
+    rays.setflags(write=False)
+    return rays

@@ -6,7 +6,7 @@ import pytest
 from ait import msgs
 from ait.pinhole import Intrinsics
 from services.camera.service import frame_message
-from services.perception.cloud import BadFrame, decode_frame, points_from_depth
+from services.perception.cloud import BadFrame, decode_frame, points_from_depth, world_rays
 from tests.services.perception.conftest import TABLE, joint_angles
 
 
@@ -37,6 +37,28 @@ def test_a_pixel_back_projects_along_its_ray_and_zeros_are_skipped():
     in_camera = np.array([(3 - 1.5) * 2.0 / 100.0, (2 - 1.0) * 2.0 / 200.0, 2.0])
     assert pixels.tolist() == [2 * 4 + 3]
     assert points[0] == pytest.approx(camera2world[:3, :3] @ in_camera + (1.0, 2.0, 3.0))
+
+
+def test_the_rays_are_kept_per_camera_and_a_new_pose_or_intrinsics_gets_its_own():
+    intrinsics = Intrinsics(4, 3, fx=100.0, fy=200.0, cx=1.5, cy=1.0)
+    turned = np.eye(4)
+    turned[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]
+    rays = world_rays(intrinsics, turned)
+    assert world_rays(intrinsics, turned.copy()) is rays, "the same camera: the rays kept"
+    moved = turned.copy()
+    moved[:3, 3] = (1.0, 2.0, 3.0)
+    assert world_rays(intrinsics, moved) is rays, "a ray does not depend on where the camera is"
+    assert not rays.flags.writeable
+    rows, cols = np.divmod(np.arange(12), 4)
+    in_camera = np.column_stack([(cols - 1.5) / 100.0, (rows - 1.0) / 200.0, np.ones(12)])
+    assert rays == pytest.approx(in_camera @ turned[:3, :3].T)
+    assert world_rays(intrinsics, np.eye(4)) == pytest.approx(in_camera), "another orientation, other rays"
+    wider = Intrinsics(4, 3, fx=50.0, fy=200.0, cx=1.5, cy=1.0)
+    assert world_rays(wider, turned)[:, 1] == pytest.approx(-(cols - 1.5) / 50.0), "other intrinsics, other rays"
+    depth_m = np.zeros((3, 4))
+    depth_m[1, 2] = 2.0
+    points, _ = points_from_depth(depth_m, intrinsics, moved)
+    assert points[0] == pytest.approx(moved[:3, 3] + 2.0 * rays[6])
 
 
 @pytest.mark.parametrize("noise, tolerance_m", [(False, 0.003), (True, 0.015)])
