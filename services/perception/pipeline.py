@@ -7,7 +7,9 @@ before the robot filter and DBSCAN, whose costs would otherwise grow fourfold at
 
 Each candidate is then matched against the templates ("recognise") and the match refined by ICP
 ("refine"); a candidate that no template or no model fits is kept apart as unknown, not forced to a
-type. Without ``templates`` the library's own are used, from the disk cache (built there on first
+type. The table found in one frame is handed to the next (``known_table``) and kept while the
+frames still show it as it was (``plane.table_in``): RANSAC runs when the table is first seen, or
+moved, or hidden. Without ``templates`` the library's own are used, from the disk cache (built there on first
 use); a service passes ``load_templates()`` from its start-up, to keep that I/O out of its loop.
 """
 
@@ -20,7 +22,7 @@ import open3d as o3d
 from ait.runtime.params import param
 from services.perception.cloud import DepthFrame, points_from_depth
 from services.perception.detection import Detection
-from services.perception.plane import Plane, PlaneParams, find_table, standing_on
+from services.perception.plane import PlaneParams, Table, standing_on, table_in
 from services.perception.recognition import RecognitionParams, recognise, table2world_from_plane
 from services.perception.refine import RefineParams, best_detection
 from services.perception.segment import Candidate, SegmentParams, candidates
@@ -41,7 +43,8 @@ class PipelineParams:
 
 @dataclass(frozen=True, eq=False)
 class FrameResult:
-    table: Plane
+    table: Table  # for the next frame of the same camera (``known_table``)
+    table_kept: bool  # the known table kept, not found afresh
     candidates: list[Candidate]  # everything standing on the table, largest first
     detections: list[Detection]  # the candidates recognised, in the candidates' order
     unknown: list[Candidate]  # the candidates that no known type fits
@@ -49,27 +52,31 @@ class FrameResult:
 
 
 def perceive(frame: DepthFrame, joint_rad: Mapping[str, float], robot: RobotFilter, clock: Callable[[], float],
-             params: PipelineParams = PipelineParams(), templates: Templates | None = None) -> FrameResult:
+             params: PipelineParams = PipelineParams(), templates: Templates | None = None,
+             known_table: Table | None = None) -> FrameResult:
     """The table, the object candidates and the objects recognised among them in one frame, with
-    the robot at ``joint_rad``; raises ``BadFrame`` (from the stages) for a frame that cannot be used."""
+    the robot at ``joint_rad``; raises ``BadFrame`` (from the stages) for a frame that cannot be used.
+    ``known_table``: the table of an earlier frame of the same camera (intrinsics and pose), kept if
+    this frame still shows it."""
     templates = templates or load_templates()
     times = [clock()]
     points_m, _ = points_from_depth(frame.depth_m, frame.intrinsics, frame.camera2world)
     times.append(clock())
-    table = find_table(points_m, params.plane)
-    on_table = _thinned(points_m[standing_on(table, points_m, params.plane)], params.voxel_m)
+    table, kept = table_in(points_m, params.plane, known_table)
+    on_table = _thinned(points_m[standing_on(table.plane, points_m, params.plane)], params.voxel_m)
     times.append(clock())
     objects_m = on_table[~robot.robot_points(on_table, joint_rad)]
     times.append(clock())
-    found = candidates(objects_m, table, params.segment)
+    found = candidates(objects_m, table.plane, params.segment)
     times.append(clock())
-    table2world = table2world_from_plane(table)
+    table2world = table2world_from_plane(table.plane)
     matches = [recognise(candidate, table2world, templates, params.recognition) for candidate in found]
     times.append(clock())
     detections = [best_detection(candidate, proposed, templates, table2world, params.refine)
                   for candidate, proposed in zip(found, matches)]
     times.append(clock())
-    return FrameResult(table, found, [d for d in detections if d], [c for c, d in zip(found, detections) if not d],
+    return FrameResult(table, kept, found, [d for d in detections if d],
+                       [c for c, d in zip(found, detections) if not d],
                        {stage: end - start for stage, start, end in zip(STAGES, times, times[1:])})
 
 

@@ -5,7 +5,9 @@ arm as WAM_STATE had it when the frame was taken, and its detections through the
 misses a track only where the frame shows its object whole: out of the picture, partly behind
 something nearer (the depth image says) or close to the robot (its filter takes the robot's points,
 and its hand covers what it holds or reaches), a track is kept as it was. OBJECTS go out once per
-usable frame.
+usable frame. The table found in a frame is handed to the next frame of the same camera (the same
+intrinsics and pose), which keeps it while it still shows it (metric ``tables_found``: how often
+RANSAC had to find it).
 
 A frame that cannot be used is skipped and counted by reason (metrics ``skipped: <reason>``, the
 numbers in it as #), the heartbeat says DEGRADED with the reason (logged once per change), and the
@@ -26,6 +28,7 @@ from ait.runtime import Input, Periodic, Service, Trouble, param
 from services.perception.cloud import BadFrame, DepthFrame, decode_frame
 from services.perception.occlusion import seen_in
 from services.perception.pipeline import PipelineParams, perceive
+from services.perception.plane import Table
 from services.perception.self_filter import RobotFilter, robot_joint_angles
 from services.perception.templates import load_templates
 from services.perception.tracking import Track, Tracker, TrackerParams
@@ -54,6 +57,7 @@ class Perception(Service):
     """Tracks the objects on the table from CAMERA_RGBD and the robot's joint angles."""
 
     name = "perception"
+    background = True  # its frames may wait for the user's commands and the arm's control
     Params = PerceptionParams
     inputs = (
         Input("CAMERA_RGBD", "on_frame"),
@@ -72,10 +76,11 @@ class Perception(Service):
         self.tracker = Tracker(p.tracker)
         self.arm: deque[tuple[int, list[float]]] = deque(maxlen=ARM_HISTORY)
         self.hand = OPEN_FLAT_HAND
+        self.table: tuple[tuple, Table] | None = None  # the camera that last showed the table, and the table
         self.good: tuple[int, list[Track]] = (0, [])  # the last usable frame's time (0: none) and tracks
         self.published_us: int | None = None
         self.skipping = Trouble(self.ctx, "perception", "skipping frames", "frames usable again")
-        self.ctx.metrics.update(frames=0, frames_skipped=0, detections=0, tracks=0)
+        self.ctx.metrics.update(frames=0, frames_skipped=0, detections=0, tracks=0, tables_found=0)
 
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
         self.arm.append((msg.utime, msg.position))
@@ -93,10 +98,13 @@ class Perception(Service):
                                  msg.orientation, msg.depth_scale, msg.depth, msg.depth_encoding)
             decoded = clock()
             joints = robot_joint_angles(self._arm_at(msg.utime), *self.hand)
-            result = perceive(frame, joints, self.robot, clock, self.params.pipeline, self.templates)
+            camera = (frame.intrinsics, frame.camera2world.tobytes())
+            known = self.table[1] if self.table is not None and self.table[0] == camera else None
+            result = perceive(frame, joints, self.robot, clock, self.params.pipeline, self.templates, known)
         except BadFrame as bad:
             return self._skip(bad.reason, now)
         perceived = clock()
+        self.table = (camera, result.table)
         tracks = self.tracker.update(msg.utime, result.detections, self._visibility(frame, joints))
         self.good = (msg.utime, tracks)
         self.skipping.report("")
@@ -105,7 +113,7 @@ class Perception(Service):
         m.update({f"{stage}_ms": 1e3 * s for stage, s in result.stage_s.items()})
         m.update(decode_ms=1e3 * (decoded - started), track_ms=1e3 * (clock() - perceived),
                  frame_ms=1e3 * (clock() - started), frames=m["frames"] + 1, detections=len(result.detections),
-                 tracks=len(tracks))
+                 tracks=len(tracks), tables_found=m["tables_found"] + (not result.table_kept))
 
     def watch(self, now: int, dt: float) -> None:
         """The last good objects again, stale, when no frame brought any for a watch period."""

@@ -222,3 +222,28 @@ def test_bad_frames_are_skipped_by_reason_and_the_last_good_objects_go_on_stale(
     assert sum(r.count for r in heartbeat.rejects if r.channel == "CAMERA_RGBD") == 2
     skipping = [r.getMessage() for r in caplog.records if "skipping frames" in r.getMessage()]
     assert len(skipping) == 3, "once per change of reason: no readings, the wall, no frames"
+
+
+def moved_1_cm(frame: msgs.camera_rgbd_t) -> None:
+    frame.position = [frame.position[0] + 0.01, *frame.position[1:]]
+
+
+def zoomed(frame: msgs.camera_rgbd_t) -> None:
+    frame.fx, frame.fy = 1.01 * frame.fx, 1.01 * frame.fy
+
+
+def test_the_table_is_found_once_and_again_only_for_another_camera_pose_or_intrinsics(recorded_frames):
+    replay = Replay(recorded_frames)
+    metrics = replay.perception.ctx.metrics
+    for i in range(4):
+        replay.send(0.1 * i)
+    assert (metrics["frames"], metrics["tables_found"]) == (4, 1), "kept over a static view"
+    known = replay.perception.table
+    replay.send(0.4, moved_1_cm)
+    assert metrics["tables_found"] == 2 and replay.perception.table is not known
+    replay.send(0.5, moved_1_cm)
+    assert metrics["tables_found"] == 2, "kept for the camera where it is now"
+    replay.send(0.6, zoomed)
+    replay.send(0.7)
+    assert (metrics["frames"], metrics["tables_found"]) == (8, 4)
+    assert metrics["detections"] == 1
