@@ -32,6 +32,9 @@ def add_parser(subparsers) -> None:
                                                               "stand-in sim_objects")
     parser.add_argument("--realtime", action="store_true", help="listen to a running rig (ait rig up) over LCM; "
                                                                 "one mode, the one assist runs in")
+    parser.add_argument("--start-rig", action="store_true",
+                        help="--realtime: start each block's own rig (ait rig up, on a bus of its own) instead of "
+                             "listening to a running one; any modes")
     parser.add_argument("--no-start-trials", action="store_true",
                         help="--realtime: print the trials service's command instead of starting it")
     parser.add_argument("--url", help="--realtime: LCM URL (default: $LCM_DEFAULT_URL or the rig's)")
@@ -59,9 +62,12 @@ def study_command(args) -> int:
         print(f"ait study: {args.protocol} has no object {', '.join(unknown)}; its objects: "
               f"{', '.join(PROTOCOLS[args.protocol].objects)}", file=sys.stderr)
         return 2
-    if args.realtime and len(modes) != 1:
-        print("ait study --realtime: give one mode (--modes ait or dc), the one the rig's assist runs in",
-              file=sys.stderr)
+    if args.start_rig and not args.realtime:
+        print("ait study: --start-rig goes with --realtime", file=sys.stderr)
+        return 2
+    if args.realtime and not args.start_rig and len(modes) != 1:
+        print("ait study --realtime: give one mode (--modes ait or dc), the one the rig's assist runs in, or start "
+              "each block's rig (--start-rig)", file=sys.stderr)
         return 2
     try:
         config = _study_config(args, modes, objects)
@@ -71,8 +77,18 @@ def study_command(args) -> int:
     out = args.out or Path("results") / f"{args.protocol}-s{args.subject}-seed{config.seed}"
     progress = Progress(args.trials * len(modes) * len(config.object_names))
     try:
-        result = (_realtime(config, args, progress) if args.realtime else
-                  run_study(config, out, on_progress=progress.update, decoder_path=args.decoder))
+        if args.start_rig:
+            from ait.launcher.cli import default_compose_file
+            from ait.study.realtime import run_started_study
+            from ait.study.runner import decoder_file
+
+            out.mkdir(parents=True, exist_ok=True)
+            decoder = args.decoder or decoder_file(config.profile, config.seed, out)
+            result = run_started_study(config, decoder, default_compose_file(), out / "rigs.out", progress.update)
+        elif args.realtime:
+            result = _realtime(config, args, progress)
+        else:
+            result = run_study(config, out, on_progress=progress.update, decoder_path=args.decoder)
     except (RuntimeError, ParamError) as error:
         progress.close()
         print(f"ait study: {error}", file=sys.stderr)

@@ -92,6 +92,32 @@ def test_realtime_takes_one_mode_and_starts_the_trials_service_with_the_blocks_p
         "--set", "trials=2", "--set", "time_limit_s=60"]
 
 
+@pytest.mark.slow
+@pytest.mark.network
+def test_a_realtime_study_starts_each_blocks_own_rig_and_stops_it(tmp_path, capsys):
+    out = tmp_path / "study"
+    assert main(["study", "arat", "--realtime", "--start-rig", "--modes", "dc", "--trials", "1", "--seed", "2",
+                 "--objects", "cube_50mm,cube_25mm", "--time-limit-s", "5", "--out", str(out)]) == 0
+    records = [json.loads(line) for line in (out / "records.jsonl").read_text().splitlines()]
+    assert [(r["mode"], r["object"], r["seed"]) for r in records] == [("dc", "cube_50mm", 2), ("dc", "cube_25mm", 2)]
+    assert all(r["outcome"] in ("SUCCESS", "FAILURE", "TIMEOUT") and r["path_length_m"] > 0 for r in records)
+    rigs = (out / "rigs.out").read_text()
+    assert rigs.count("exit codes:") == 2, "each block's rig was started and stopped"
+    assert "decoder_subject_1_seed2.npz" in rigs, "with the study's decoder, as in lockstep"
+    assert "sim_objects" in rigs and "logger" not in rigs
+    assert main(["study", "arat", "--start-rig"]) == 2
+    assert "--start-rig goes with --realtime" in capsys.readouterr().err
+
+
+def test_the_same_trials_run_two_ways_are_drawn_side_by_side(scripted_study, tmp_path):
+    from ait.study.plots import plot_side_by_side
+
+    result, _ = scripted_study
+    pairs = list(zip(result.records, result.trials))
+    path = plot_side_by_side({"lockstep": pairs, "real time": pairs}, tmp_path / "paths.png", "title")
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_a_block_is_the_studys_rig_with_the_blocks_parameters_over_it():
     rig = RigConfig.load(None, ["assist.alpha_min=0.3", "assist.mode=dc", "servo.deadman_timeout_s=0.2"], study_rig())
     config = StudyConfig("arat", 2, ("ait",), trials=2, seed=5, objects=("cube_25mm",), rig=rig)
