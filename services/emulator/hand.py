@@ -12,6 +12,7 @@ should be; the emulator applies the drives to the physics. It knows nothing abou
 
 from dataclasses import dataclass
 from enum import Enum
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,8 +30,7 @@ class Drive(Enum):
     POSITION = "position"
 
 
-@dataclass(frozen=True)
-class JointDrive:
+class JointDrive(NamedTuple):  # a tuple: eight are made every 500 Hz step
     """One joint's motor for the next step: a target (rad or rad/s) and the most torque it may use."""
 
     kind: Drive
@@ -54,8 +54,7 @@ class HandParams:
     hold_torque_nm: float = 5.0  # what a non-backdrivable joint resists before it gives
 
 
-@dataclass(frozen=True)
-class FingerReading:
+class FingerReading(NamedTuple):
     inner_rad: float
     outer_rad: float
     inner_load_nm: float  # torque the inner joint's motor is applying (its reaction to contact)
@@ -116,11 +115,16 @@ class BarrettHand:
         mode, value = self.modes[motor], self.values[motor]
         high = self.params.spread_max_rad if motor == SPREAD else self.params.inner_max_rad
         if mode == MODE_VELOCITY:
-            speed = float(np.clip(value, -full_speed, full_speed))
+            speed = _clip(value, full_speed)
         elif mode == MODE_POSITION:
-            speed = float(np.clip(self.params.position_gain_1_s * (value - angle), -full_speed, full_speed))
+            speed = _clip(self.params.position_gain_1_s * (value - angle), full_speed)
         else:
             return 0.0
         if (speed > 0 and angle >= high) or (speed < 0 and angle <= 0.0):
             return 0.0
         return speed
+
+
+def _clip(value: float, limit: float) -> float:
+    """``value`` within +-``limit``: np.clip's result, without its cost on one number."""
+    return float(min(max(value, -limit), limit))

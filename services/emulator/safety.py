@@ -47,6 +47,11 @@ class Safety:
         self.state = IDLE
         self.reason = ""
         self._last_command_us: int | None = None
+        # worked out once: these run at 500 Hz
+        self._fault_torque_nm = limits.torque_fault_factor * limits.torque_nm
+        self._low_torque_nm = -limits.torque_nm
+        self._minus_damping = -limits.damping_nm_s
+        self._watchdog_us = limits.watchdog_s * 1e6
 
     def on_command(self, now: int, torque: np.ndarray, reset: bool) -> None:
         """A command arrived: a reset clears a fault; otherwise it activates an idle arm, or faults
@@ -57,7 +62,7 @@ class Safety:
             return
         if self.state in FAULTS:
             return
-        excess = np.abs(torque) > self.limits.torque_fault_factor * self.limits.torque_nm
+        excess = np.abs(torque) > self._fault_torque_nm
         if excess.any():
             return self._fault(FAULT_TORQUE, f"J{int(np.argmax(excess)) + 1} commanded "
                                              f"{torque[np.argmax(excess)]:.1f} N m")
@@ -65,7 +70,7 @@ class Safety:
 
     def check(self, now: int, velocity: np.ndarray) -> None:
         """Called every physics step with the measured joint velocities."""
-        if self.state == ACTIVE and (now - self._last_command_us) > self.limits.watchdog_s * 1e6:
+        if self.state == ACTIVE and (now - self._last_command_us) > self._watchdog_us:
             self._fault(FAULT_TIMEOUT, f"no WAM_COMMAND for {(now - self._last_command_us) / 1e3:.0f} ms")
         over = np.abs(velocity) > self.limits.velocity_rad_s
         if over.any() and self.state not in FAULTS:
@@ -76,9 +81,10 @@ class Safety:
     def motor_output(self, commanded: np.ndarray, velocity: np.ndarray) -> "MotorOutput":
         """What the motors apply: the clipped command when active, shorted-motor damping otherwise
         (back-EMF, which no current limit bounds)."""
-        if self.state == ACTIVE:
-            return MotorOutput(np.clip(commanded, -self.limits.torque_nm, self.limits.torque_nm), shorted=False)
-        return MotorOutput(-self.limits.damping_nm_s * velocity, shorted=True)
+        if self.state == ACTIVE:  # np.clip's result, without its overhead
+            return MotorOutput(np.minimum(np.maximum(commanded, self._low_torque_nm), self.limits.torque_nm),
+                               shorted=False)
+        return MotorOutput(self._minus_damping * velocity, shorted=True)
 
     def _fault(self, state: int, reason: str) -> None:
         self.state, self.reason = state, reason

@@ -66,6 +66,8 @@ class Emulator(Service):
         self.last_state_utime = self.last_state_before_reset = 0
         self.ctx.metrics.update(stale_commands=0)
         self.world.reset(p.scene, p.start_pose)
+        # the 500 Hz messages, filled anew every step (publish encodes them at once)
+        self._state_msg, self._ft_msg = msgs.wam_state_t(), msgs.wam_ft_t()
 
     def stop(self, now: int) -> None:
         self.world.close()
@@ -151,7 +153,7 @@ class Emulator(Service):
 
     def _wam_state(self, now: int, q: np.ndarray, qd: np.ndarray, applied: np.ndarray,
                    command_utime: int) -> msgs.wam_state_t:
-        state = msgs.wam_state_t()
+        state = self._state_msg
         state.utime, state.command_utime = now, command_utime
         state.position, state.velocity, state.torque = q.tolist(), qd.tolist(), applied.tolist()
         state.safety, state.safety_reason = self.safety.state, self.safety.reason
@@ -159,9 +161,9 @@ class Emulator(Service):
 
     def _wam_ft(self, now: int) -> msgs.wam_ft_t:
         force, torque = self.world.wrist_wrench()
-        noise = self.ctx.rng.normal(size=6) * self.params.ft_noise_n
-        ft = msgs.wam_ft_t()
+        noise = (self.ctx.rng.normal(size=6) * self.params.ft_noise_n).tolist()
+        ft = self._ft_msg
         ft.utime = now
-        ft.force = (force + noise[:3]).tolist()
-        ft.torque = (torque + 0.01 * noise[3:]).tolist()
+        ft.force = [f + n for f, n in zip(force, noise[:3])]
+        ft.torque = [t + 0.01 * n for t, n in zip(torque, noise[3:])]
         return ft

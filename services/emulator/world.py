@@ -17,7 +17,7 @@ from ait.model_library import pybullet_builder as builder
 from ait.robot.description import load_description
 from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
 from ait.robot.pybullet_robot import PybulletRobot, load_robot
-from services.emulator.hand import BarrettHand, Drive, FingerReading, JointDrive
+from services.emulator.hand import BarrettHand, Drive, FingerReading
 from services.emulator.safety import MotorOutput
 
 GRAVITY_M_S2 = 9.81
@@ -54,6 +54,14 @@ class BodyTruth:
     touching_table: bool
 
 
+@dataclass(frozen=True)
+class _JointReading:
+    q: np.ndarray  # (7,) J1..J7
+    qd: np.ndarray
+    hand: tuple  # getJointStates of the hand joints, spread F1, inner F1..F3, outer F1..F3
+    ft: tuple  # getJointState of the F/T sensor's joint
+
+
 @dataclass
 class _Body:
     type: str
@@ -85,12 +93,22 @@ class World:
         self._tool_masses = np.array([pybullet.getDynamicsInfo(self.robot.body, link, physicsClientId=self.client)[0]
                                       for link in self._tool_links])
         self._tool_mass = float(self._tool_masses.sum())
+        self._tool_weight_n = np.array([0.0, 0.0, -GRAVITY_M_S2 * self._tool_mass])
         self._hand_links = frozenset(self._tool_links)
         self._spread = [self.robot.joints[name] for name in SPREAD_JOINTS]
         self._inner = [self.robot.joints[name] for name in INNER_JOINTS]
         self._outer = [self.robot.joints[name] for name in OUTER_JOINTS]
         self._hand_joints = [self._spread[0], *self._inner, *self._outer]  # the order hand readings use
         self._arm_joints = self.robot.arm_joints
+        # everything a control step reads of the joints, in one getJointStates: J1..J7, the hand (as
+        # _hand_joints), the F/T sensor's joint
+        self._read_joints = (*self._arm_joints, *self._hand_joints, self.robot.ft_joint)
+        self._joints: _JointReading | None = None  # of the physics as it is; None once it changed
+        self._sensor_in_tool = self._tool_links.index(self.robot.ft_joint)
+        self._arm_velocity_motors_off = False  # whether the arm's velocity motors are known to be off
+        self._hand_drives_set: dict[int, tuple] = {}  # control mode: (joints, targets, forces) last set
+        self._finger_joints = tuple(zip(self._inner, self._outer))
+        self._zeros = [0.0] * len(self._arm_joints)
         self._bodies: dict[str, _Body] = {}
 
     def close(self) -> None:
@@ -114,48 +132,51 @@ class World:
 
     def step(self, motors: MotorOutput, hand: BarrettHand) -> None:
         """One control period: the arm's motors, the hand's drives, ``substeps`` physics steps."""
-        joints = self._arm_joints
+        body, client, joints = self.robot.body, self.client, self._arm_joints
         # a shorted motor is a velocity motor held at zero with the damping as its strength; an
-        # active one has that motor off and applies its torque
-        pybullet.setJointMotorControlArray(
-            self.robot.body, joints, pybullet.VELOCITY_CONTROL, targetVelocities=[0.0] * len(joints),
-            forces=np.abs(motors.torque_nm).tolist() if motors.shorted else [0.0] * len(joints),
-            physicsClientId=self.client)
-        if not motors.shorted:
-            pybullet.setJointMotorControlArray(self.robot.body, joints, pybullet.TORQUE_CONTROL,
-                                               forces=motors.torque_nm.tolist(), physicsClientId=self.client)
-        states = pybullet.getJointStates(self.robot.body, self._hand_joints, physicsClientId=self.client)
-        spread_rad, inner, outer = states[0][0], states[1:4], states[4:7]
-        for finger in range(3):
-            inner_drive, outer_drive = hand.finger_drives(finger, FingerReading(
-                inner[finger][0], outer[finger][0], abs(inner[finger][3])))
-            self._drive(self._inner[finger], inner_drive)
-            self._drive(self._outer[finger], outer_drive)
-        spread = hand.spread_drive(spread_rad)
-        for joint in self._spread:
-            self._drive(joint, spread)
+        # active one has that motor off and applies its torque. Motor settings stay until changed, so
+        # an active arm switches its velocity motors off once; torques last one physics step.
+        if motors.shorted:
+            pybullet.setJointMotorControlArray(body, joints, pybullet.VELOCITY_CONTROL, targetVelocities=self._zeros,
+                                               forces=np.abs(motors.torque_nm).tolist(), physicsClientId=client)
+            self._arm_velocity_motors_off = False
+        else:
+            if not self._arm_velocity_motors_off:
+                pybullet.setJointMotorControlArray(body, joints, pybullet.VELOCITY_CONTROL,
+                                                   targetVelocities=self._zeros, forces=self._zeros,
+                                                   physicsClientId=client)
+                self._arm_velocity_motors_off = True
+            pybullet.setJointMotorControlArray(body, joints, pybullet.TORQUE_CONTROL,
+                                               forces=motors.torque_nm.tolist(), physicsClientId=client)
+        self._drive_hand(hand, self._joint_reading().hand)
         for _ in range(self.substeps):
-            pybullet.stepSimulation(physicsClientId=self.client)
+            pybullet.stepSimulation(physicsClientId=client)
+        self._joints = None
 
     def arm_state(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.robot.read_arm()
+        """Joint positions (7,) rad and velocities (7,) rad/s of J1..J7, read-only: the same arrays
+        until the physics changes."""
+        reading = self._joint_reading()
+        return reading.q, reading.qd
 
     def hand_state(self) -> HandReading:
-        angles = [s[0] for s in pybullet.getJointStates(self.robot.body, self._hand_joints,
-                                                        physicsClientId=self.client)]
+        angles = [s[0] for s in self._joint_reading().hand]
         return HandReading(spread_rad=angles[0], inner_rad=tuple(angles[1:4]), outer_rad=tuple(angles[4:7]),
                            pad_force_n=tuple(self._contact_force(links) for links in self._pad_links()))
 
-    def wrist_wrench(self) -> tuple[np.ndarray, np.ndarray]:
-        """What the tool side exerts on the sensor beyond the hand's own weight (sensor frame): the
-        reading of an F/T driver that knows the hand's mass and centre of mass."""
-        reaction = np.array(pybullet.getJointState(self.robot.body, self.robot.ft_joint,
-                                                   physicsClientId=self.client)[2])
+    def wrist_wrench(self) -> tuple[list[float], list[float]]:
+        """Force (N) and torque (N m): what the tool side exerts on the sensor beyond the hand's own
+        weight (sensor frame), the reading of an F/T driver that knows the hand's mass and centre of
+        mass. As plain floats: for six numbers, cheaper than arrays."""
+        reaction = self._joint_reading().ft[2]  # the joint's reaction on the sensor
         weight_force, weight_torque = self._tool_weight_in_sensor_frame()
-        return -reaction[:3] - weight_force, -reaction[3:] - weight_torque
+        return ([-r - w for r, w in zip(reaction[:3], weight_force.tolist())],
+                [-r - w for r, w in zip(reaction[3:], weight_torque.tolist())])
 
     def set_arm(self, q: np.ndarray) -> None:
         self.robot.set_arm_positions(q)
+        self._joints = None
+        self._arm_velocity_motors_off = False  # set them again after a reset, to be sure
 
     # --- the scene -----------------------------------------------------------------------------------
 
@@ -254,34 +275,60 @@ class World:
                                                             physicsClientId=self.client)
                          if p[2] != self.robot.body))
 
-    def _drive(self, joint: int, drive: JointDrive) -> None:
-        if drive.kind == Drive.POSITION:
-            pybullet.setJointMotorControl2(self.robot.body, joint, pybullet.POSITION_CONTROL,
-                                           targetPosition=drive.target, force=drive.max_torque_nm,
-                                           physicsClientId=self.client)
-        else:
-            pybullet.setJointMotorControl2(self.robot.body, joint, pybullet.VELOCITY_CONTROL,
-                                           targetVelocity=drive.target, force=drive.max_torque_nm,
-                                           physicsClientId=self.client)
+    def _joint_reading(self) -> "_JointReading":
+        """The joints as the physics has them, read once after each step or change."""
+        if self._joints is None:
+            states = pybullet.getJointStates(self.robot.body, self._read_joints, physicsClientId=self.client)
+            arm = states[:7]
+            q, qd = np.array([s[0] for s in arm]), np.array([s[1] for s in arm])
+            q.flags.writeable = qd.flags.writeable = False
+            self._joints = _JointReading(q, qd, states[7:14], states[14])
+        return self._joints
+
+    def _drive_hand(self, hand: BarrettHand, states) -> None:
+        """The hand's drives from its joint states (in _hand_joints order): one call per kind of drive,
+        none when that kind's drives are those already set (motor settings stay until changed)."""
+        velocity, position = ([], [], []), ([], [], [])
+        for finger in range(3):
+            inner, outer = states[1 + finger], states[4 + finger]
+            drives = hand.finger_drives(finger, FingerReading(inner[0], outer[0], abs(inner[3])))
+            for joint, drive in zip(self._finger_joints[finger], drives):
+                joints, targets, forces = velocity if drive.kind is Drive.VELOCITY else position
+                joints.append(joint)
+                targets.append(drive.target)
+                forces.append(drive.max_torque_nm)
+        spread = hand.spread_drive(states[0][0])
+        joints, targets, forces = velocity if spread.kind is Drive.VELOCITY else position
+        for joint in self._spread:
+            joints.append(joint)
+            targets.append(spread.target)
+            forces.append(spread.max_torque_nm)
+        for drives, mode, target in ((velocity, pybullet.VELOCITY_CONTROL, "targetVelocities"),
+                                     (position, pybullet.POSITION_CONTROL, "targetPositions")):
+            if drives[0] and self._hand_drives_set.get(mode) != drives:
+                pybullet.setJointMotorControlArray(self.robot.body, drives[0], mode, forces=drives[2],
+                                                   physicsClientId=self.client, **{target: drives[1]})
+                self._hand_drives_set[mode] = drives
 
     def _reset_hand(self) -> None:
         for joint in (*self._spread, *self._inner, *self._outer):
             pybullet.resetJointState(self.robot.body, joint, 0.0, 0.0, physicsClientId=self.client)
+        self._joints = None
+        self._hand_drives_set.clear()  # set them all again after a reset, to be sure
 
     def _tool_weight_in_sensor_frame(self) -> tuple[np.ndarray, np.ndarray]:
         """The static wrench the tool's own weight puts on the sensor, about the sensor origin:
         its whole mass at its centre of mass."""
-        body, client = self.robot.body, self.client
-        sensor = pybullet.getLinkState(body, self.robot.ft_joint, computeForwardKinematics=True,
-                                       physicsClientId=client)
-        centres = np.array([state[0] for state in pybullet.getLinkStates(
-            body, self._tool_links, computeForwardKinematics=True, physicsClientId=client)])
-        centre = self._tool_masses @ centres / self._tool_mass
-        weight = np.array([0.0, 0.0, -GRAVITY_M_S2 * self._tool_mass])
+        states = pybullet.getLinkStates(self.robot.body, self._tool_links, computeForwardKinematics=True,
+                                        physicsClientId=self.client)
+        sensor = states[self._sensor_in_tool]
+        # the sums stay numpy's (BLAS's order of adding); the rest is on plain floats
+        x, y, _ = (self._tool_masses @ np.array([state[0] for state in states])).tolist()
+        lever_x, lever_y = x / self._tool_mass - sensor[4][0], y / self._tool_mass - sensor[4][1]
+        weight = self._tool_weight_n[2]
+        torque = np.array([lever_y * weight, -lever_x * weight, 0.0])  # lever x weight, weight along z
         to_sensor = _rotation(sensor[5]).T
-        lever = centre - np.array(sensor[4])
-        torque = np.array([lever[1] * weight[2], -lever[0] * weight[2], 0.0])  # lever x weight, weight along z
-        return to_sensor @ weight, to_sensor @ torque
+        return to_sensor @ self._tool_weight_n, to_sensor @ torque
 
 
 def _tool_link_names(robot: PybulletRobot) -> list[str]:
