@@ -93,9 +93,12 @@ class RobotFilter:
         # a point p in shape s's frame (its axes reordered) is p @ axes[s] - offset[s]
         offset = np.einsum("si,sij->sj", link2world[:, :3, 3], axes) + np.take_along_axis(
             self._shape_centre, self._shape_axes, axis=1)
-        # (S, 3, N): each shape's coordinates of every point, each coordinate contiguous over the points
-        in_shapes = (axes.transpose(0, 2, 1).reshape(-1, 3) @ np.asarray(points_m, float).T).reshape(
-            len(axes), 3, -1) - offset[:, :, None]
+        # (S, 3, N): each shape's coordinates of every point, each coordinate contiguous over the points;
+        # einsum, not a matrix product: OpenBLAS would share this one between threads whose spinning
+        # afterwards costs more CPU than the product itself
+        columns = np.ascontiguousarray(axes.transpose(0, 2, 1).reshape(-1, 3))  # (3 S, 3)
+        in_shapes = (np.einsum("ak,kn->an", columns, np.ascontiguousarray(np.asarray(points_m, float).T))
+                     .reshape(len(axes), 3, -1) - offset[:, :, None])
         b = self._boxes
         boxes = np.abs(in_shapes[:b]) <= self._box_half[:, :, None]
         inside = (boxes[:, 0] & boxes[:, 1] & boxes[:, 2]).any(axis=0)
