@@ -1,10 +1,11 @@
 """Clusters become candidates, small ones are dropped, and the box and height describe the object."""
 
 import numpy as np
+import open3d as o3d
 import pytest
 
 from services.perception.plane import Plane
-from services.perception.segment import candidates
+from services.perception.segment import candidates, dbscan_labels
 
 TABLE_PLANE = Plane(np.array([0.0, 0.0, 1.0]), 0.0)
 
@@ -31,3 +32,21 @@ def test_two_boxes_give_two_candidates_and_a_speck_none():
 
 def test_nothing_gives_no_candidates():
     assert candidates(np.empty((0, 3)), TABLE_PLANE) == []
+
+
+@pytest.mark.parametrize("seed", range(2))
+def test_dbscan_labels_every_point_as_open3d_does(seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(15):
+        flat = rng.choice([0.05, 1.0])  # a surface or a volume
+        points = rng.uniform(0.0, rng.uniform(0.02, 0.3), (rng.integers(1, 1000), 3)) * (1.0, 1.0, flat)
+        expected = np.asarray(o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points)).cluster_dbscan(0.015, 6))
+        assert (dbscan_labels(points, 0.015, 6) == expected).all()
+
+
+def test_dbscan_of_two_boxes_and_a_speck():
+    boxes = np.vstack([grid_box((0.5, 0.05), 0.075), grid_box((0.5, -0.05), 0.05)])
+    labels = dbscan_labels(np.vstack([boxes, [[0.2, 0.2, 0.01]]]), 0.015, 6)
+    assert set(labels[:len(grid_box((0.5, 0.05), 0.075))]) == {0} and set(labels[len(boxes) - 1:-1]) == {1}
+    assert labels[-1] == -1
+    assert dbscan_labels(np.empty((0, 3)), 0.015, 6).tolist() == []
