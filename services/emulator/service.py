@@ -21,6 +21,16 @@ OP_RESET, OP_SPAWN, OP_REMOVE, OP_PLACE = (msgs.sim_control_t.OP_RESET, msgs.sim
                                            msgs.sim_control_t.OP_REMOVE, msgs.sim_control_t.OP_PLACE)
 
 
+MAX_CATCH_UP_PERIODS = 5  # beyond a 10 ms stall the arm's time slows down rather than leap
+
+
+def periods_due(now_us: int, simulated_to_us: int, period_us: int) -> int:
+    """Control periods to simulate at a step that starts at ``now_us`` with the physics simulated to
+    ``simulated_to_us``: one when on time (or late by less than half a period), one more for each
+    deadline the runner skipped, at most ``MAX_CATCH_UP_PERIODS``."""
+    return min(MAX_CATCH_UP_PERIODS, max(1, round((now_us + period_us - simulated_to_us) / period_us)))
+
+
 @dataclass(frozen=True)
 class EmulatorParams:
     scene: str = param("empty", "model-library scene loaded at start-up")
@@ -64,6 +74,8 @@ class Emulator(Service):
         self.hand = BarrettHand(hand_params(self.world.description.hand))
         self.commanded, self.commanded_utime = np.zeros(7), 0
         self.last_state_utime = self.last_state_before_reset = 0
+        self.period_us = round(1e6 / self.periodic[0].hz)
+        self.simulated_to_us = now  # the time the physics has been simulated to
         self.ctx.metrics.update(stale_commands=0)
         self.world.reset(p.scene, p.start_pose)
         # the 500 Hz messages, filled anew every step (publish encodes them at once)
@@ -93,7 +105,14 @@ class Emulator(Service):
         self.safety.check(now, qd)
         motors = self.safety.motor_output(self.commanded, qd)
         applied_utime = self.commanded_utime if self.safety.state == ACTIVE else 0
-        self.world.step(motors, self.hand)
+        # periods the runner skipped (this step came late) pass for the arm too, under the same
+        # command, as on hardware, whose time does not wait for its emulator
+        periods = periods_due(now, self.simulated_to_us, self.period_us)
+        for _ in range(periods):
+            self.world.step(motors, self.hand)
+        self.simulated_to_us += periods * self.period_us
+        if self.simulated_to_us <= now:  # a stall longer than the catch-up: the arm's time slowed down
+            self.simulated_to_us = now + self.period_us
         q, qd = self.world.arm_state()
         self.ctx.publish("WAM_STATE", self._wam_state(now, q, qd, motors.torque_nm, applied_utime))
         self.last_state_utime = now

@@ -94,8 +94,10 @@ class Servo(Service):
 
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
         q, qd = np.array(msg.position), np.array(msg.velocity)
-        dt = CONTROL_PERIOD_S if self.last_state_us is None else (now - self.last_state_us) / 1e6
-        self.last_state_us = now
+        # the arm's own sampling interval, not the arrivals' (which jitter with the bus and the
+        # scheduler): the reference moves with the time the arm moved in
+        dt = CONTROL_PERIOD_S if self.last_state_us is None else (msg.utime - self.last_state_us) / 1e6
+        self.last_state_us = msg.utime
         if msg.safety != msgs.wam_state_t.SAFETY_ACTIVE or self.q_ref is None:
             self._anchor(q)  # idle or faulted: the motors do not follow; start again from where the arm is
         self._report_arm(msg)

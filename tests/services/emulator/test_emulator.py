@@ -150,3 +150,16 @@ def test_a_command_computed_before_a_reset_is_not_applied_to_the_arm_the_reset_m
     rig.sim.publish("WAM_COMMAND", fresh)
     rig.sim.run_for(0.002)
     assert rig.last("WAM_STATE").safety == ACTIVE, "a command computed after the reset activates the arm"
+
+
+@pytest.mark.parametrize("now_us, simulated_to_us, periods", [
+    (10_000, 10_000, 1),  # on time: the physics is at this deadline
+    (10_900, 10_000, 1),  # late by less than half a period
+    (12_000, 10_000, 2),  # one deadline skipped
+    (13_200, 10_000, 3),
+    (60_000, 10_000, 5),  # a stall: at most MAX_CATCH_UP_PERIODS
+])
+def test_a_late_step_simulates_the_periods_its_runner_skipped(now_us, simulated_to_us, periods):
+    from services.emulator.service import periods_due
+
+    assert periods_due(now_us, simulated_to_us, 2_000) == periods

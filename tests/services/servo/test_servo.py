@@ -143,3 +143,30 @@ def test_a_pose_far_outside_the_workspace_is_refused_and_the_last_target_kept(se
     assert rig.servo.ctx.metrics["targets_refused"] == 5
     rig.sim.run_for(0.5)
     assert np.linalg.norm(grasp(rig.last())[:3, 3] - held) < 0.002
+
+
+def test_the_reference_moves_with_the_arms_sampling_time_not_with_when_its_states_arrive():
+    """In real time WAM_STATEs arrive with the bus's and the scheduler's jitter; their stamps are the
+    arm's. Integrated over arrival times, the reference ran ahead of the arm and fell back."""
+    from ait.runtime import Lockstep
+    from services.servo import Servo
+
+    def reference_after(arrival_gaps_us) -> np.ndarray:
+        with Lockstep() as sim:
+            servo = sim.add(Servo)
+            sim.start()
+            sim.publish("SERVO_TARGET", velocity_target(linear=(0.05, 0.0, 0.0)))
+            state = msgs.wam_state_t()
+            state.position, state.safety = list(DESCRIPTION.arm.neutral_rad), ACTIVE
+            stamp = sim.now
+            for gap_us in arrival_gaps_us:
+                stamp += 2_000
+                state.utime = stamp
+                sim.run_until(sim.now + gap_us)
+                sim.publish("WAM_STATE", state)
+            return servo.q_ref
+
+    regular = reference_after([2_000] * 40)
+    jittered = reference_after([2_000 + (700 if i % 2 else -700) for i in range(40)])
+    assert np.abs(regular - np.array(DESCRIPTION.arm.neutral_rad)).max() > 1e-4, "the reference moved"
+    np.testing.assert_allclose(jittered, regular, atol=1e-12)
