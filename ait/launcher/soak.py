@@ -27,10 +27,13 @@ import lcm
 import numpy as np
 
 from ait import msgs
+from ait.rig.config import RigConfig
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm
 from ait.study.protocols import PROTOCOLS
 from ait.tools.latency import TYPES, Hops, hop_figures, table
+from ait.tools.losses import Losses
+from services import load
 
 ARAT_OBJECTS = PROTOCOLS["arat"].objects
 WAM = msgs.wam_state_t
@@ -54,6 +57,7 @@ class Observed:
     task_windows: dict[tuple[str, str], list] = field(default_factory=lambda: defaultdict(list))
     gc_pause_ms: Counter = field(default_factory=Counter)  # service -> its longest collection pause
     handler_ms: Counter = field(default_factory=Counter)  # (service, handler, p99 or max) -> the worst window's
+    losses: Losses | None = None  # from the log, when read
     _safety: int = WAM.SAFETY_IDLE
 
     def on_message(self, channel: str, data: bytes, arrival_us: int) -> None:
@@ -105,6 +109,17 @@ def percentiles_ms(values_us, points=(50, 99, 99.9)) -> str:
     return ", ".join([*parts, f"max {ms.max():.2f} ms"]) + f" ({len(ms)})"
 
 
+def losses_line(losses: Losses) -> str:
+    figures = losses.figures()
+    lost = {name: (published, published - logged) for name, (published, logged) in figures.items()
+            if published != logged}
+    total = sum(published for published, _ in figures.values())
+    line = ("messages lost (each service's count of what it published against the log's): "
+            + (", ".join(f"{name} {n} of {published}" for name, (published, n) in lost.items()) if lost
+               else f"none of {total}"))
+    return line + (f"; not counted: {', '.join(losses.uncounted)}" if losses.uncounted else "")
+
+
 def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s: float | None) -> str:
     """The soak's figures, as text."""
     rates = np.array([n for _, n in sorted(seen.states_per_second.items())[1:-1]])  # whole seconds only
@@ -137,6 +152,8 @@ def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s
                      + ", ".join(f"{name} {ms:.1f} ms" for name, ms in sorted(seen.gc_pause_ms.items())))
     if log_mb_s is not None:
         lines.append(f"log growth: {log_mb_s:.2f} MB/s")
+    if seen.losses is not None:
+        lines.append(losses_line(seen.losses))
     lines.append("latency per hop (arrivals at the logger):")
     lines.append(table(hop_figures(seen.hops)).rstrip())
     outcomes = defaultdict(Counter)
@@ -245,11 +262,15 @@ class Soak:
         """Rates, faults and hops from the logger's stamps over the soak's span."""
         if self.log is None:
             return
+        rig = RigConfig.load(self.config)
+        self.seen.losses = Losses({name: load(name).outputs for name in (*rig.names, "trials")})
         events = lcm.EventLog(str(self.log), "r")
         try:
             for event in events:
-                if self.span_us[0] <= event.timestamp <= self.span_us[1] and event.channel not in LIVE:
-                    self.seen.on_message(event.channel, event.data, event.timestamp)
+                if self.span_us[0] <= event.timestamp <= self.span_us[1]:
+                    self.seen.losses.add(event.channel, event.data)
+                    if event.channel not in LIVE:
+                        self.seen.on_message(event.channel, event.data, event.timestamp)
         finally:
             events.close()
 

@@ -60,3 +60,17 @@ def test_heartbeats_give_each_services_cpu_share_and_the_emulators_lateness():
 def test_percentiles_and_session_cpu():
     assert percentiles_ms([1000, 2000, 3000]) == "p50 2.00, p99 2.98, p99.9 3.00, max 3.00 ms (3)"
     assert session_cpu_s(os.getsid(0)) > 0, "this test's own session has used some CPU"
+
+
+def test_lost_messages_are_reported_by_service_against_its_own_count():
+    from ait.tools.losses import Losses
+
+    seen = Observed()
+    seen.losses = Losses({"emulator": ("WAM_STATE",)})
+    for published in (10, 14):
+        beat = msgs.heartbeat_t()
+        beat.name, beat.messages_published, beat.pid = "emulator", published, 3
+        seen.losses.add("HEARTBEAT", beat.encode())
+        seen.losses.add("WAM_STATE", state(0))
+    assert "messages lost (each service's count of what it published against the log's): emulator 2 of 4" \
+        in report(seen, 1, None, None)
