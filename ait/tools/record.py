@@ -2,15 +2,20 @@
 
 The process becomes the native lcm-logger (``exec``), so the SIGTERM that stops a container or the
 launcher reaches the logger itself, which then closes its file; the wheel's ``lcm-logger`` script,
-a Python wrapper, would not pass it on.
+a Python wrapper, would not pass it on. It asks for real-time scheduling below the 500 Hz loops, as
+a rig's data recorder should: at nice 0 on a busy machine it fell behind and lost messages.
 """
 
 import os
+import sys
 import time
 from pathlib import Path
 
+from ait.runtime.scheduling import raise_priority
 from ait.runtime.transport import bus_url
 from ait.tools.lcm_install import native_binary
+
+LOGGER_PRIORITY = 60  # SCHED_FIFO: below the emulator's 80 and the servo's 70, above every normal process
 
 
 def add_parser(subparsers) -> None:
@@ -28,4 +33,5 @@ def record(args) -> None:
     args.dir.mkdir(parents=True, exist_ok=True)
     path = args.dir / time.strftime("rig-%Y%m%d-%H%M%S.lcmlog")
     logger = str(native_binary("lcm-logger"))
+    print(f"record: {raise_priority(LOGGER_PRIORITY).describe()}", file=sys.stderr, flush=True)  # kept by exec
     os.execv(logger, [logger, f"--lcm-url={bus_url(args.url)}", *args.logger_args, str(path)])

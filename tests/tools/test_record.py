@@ -1,5 +1,6 @@
 """``ait record``: the native lcm-logger, stopped by SIGTERM, leaves a complete log."""
 
+import os
 import subprocess
 import time
 from pathlib import Path
@@ -23,6 +24,8 @@ def test_every_message_sent_while_recording_is_in_the_log_after_sigterm(tmp_path
         path = _wait_until_recording(logs, publisher)
         assert Path(f"/proc/{recorder.pid}/exe").resolve() == native_binary("lcm-logger").resolve(), \
             "the process must be the native logger, for SIGTERM to reach it"
+        if os.geteuid() == 0:
+            assert os.sched_getscheduler(recorder.pid) == os.SCHED_FIFO, "a recorder must not fall behind"
         sent = [f"message {i}".encode() for i in range(20)]
         for data in sent:
             publisher.publish("TEST", data)
