@@ -45,6 +45,44 @@ SETTLE_S = 15.0  # from the launch to the first block: every service up, the tem
 LIVE = ("HEARTBEAT", "TRIAL_EVENT")  # heard as they come; the rest is read from the log
 
 
+class TorqueAges:
+    """How many steps after its state each applied torque came: 1 is the loop lockstep runs (the
+    torque computed from one state applied at the next step); more, a command that came late and
+    a step that applied an older one again."""
+
+    KEPT = 2000  # recent states and commands remembered
+
+    def __init__(self):
+        self.steps = Counter()  # steps between a torque's state and the state that applied it -> count
+        self._state_index: dict[int, int] = {}  # WAM_STATE utime -> its sequence number
+        self._computed_from: dict[int, int] = {}  # WAM_COMMAND utime -> its state_utime
+        self._states = 0
+
+    def on_command(self, command: msgs.wam_command_t) -> None:
+        _remember(self._computed_from, command.utime, command.state_utime, self.KEPT)
+
+    def on_state(self, state: msgs.wam_state_t) -> None:
+        self._states += 1
+        _remember(self._state_index, state.utime, self._states, self.KEPT)
+        source = self._computed_from.get(state.command_utime)
+        if source in self._state_index:
+            self.steps[self._states - self._state_index[source]] += 1
+
+    def summary(self) -> str:
+        total = sum(self.steps.values())
+        if not total:
+            return "none measured"
+        shares = [(f"{n} step{'s' if n > 1 else ''}", self.steps[n]) for n in (1, 2)]
+        shares.append(("3 or more", sum(c for n, c in self.steps.items() if n >= 3)))
+        return ", ".join(f"{label} {100 * count / total:.2f} %" for label, count in shares) + f" ({total})"
+
+
+def _remember(mapping: dict, key, value, kept: int) -> None:
+    mapping[key] = value
+    if len(mapping) > kept:
+        del mapping[next(iter(mapping))]  # the oldest
+
+
 @dataclass
 class Observed:
     """What the soak saw on the bus, filled as it listens."""
@@ -58,6 +96,7 @@ class Observed:
     gc_pause_ms: Counter = field(default_factory=Counter)  # service -> its longest collection pause
     handler_ms: Counter = field(default_factory=Counter)  # (service, handler, p99 or max) -> the worst window's
     losses: Losses | None = None  # from the log, when read
+    torque_ages: TorqueAges = field(default_factory=TorqueAges)
     _safety: int = WAM.SAFETY_IDLE
 
     def on_message(self, channel: str, data: bytes, arrival_us: int) -> None:
@@ -68,6 +107,11 @@ class Observed:
                 self.faults[FAULTS[state.safety], _cause(state.safety_reason)] += 1
             self._safety = state.safety
             self.hops.add(channel, arrival_us, state)
+            self.torque_ages.on_state(state)
+        elif channel == "WAM_COMMAND":
+            command = msgs.wam_command_t.decode(data)
+            self.hops.add(channel, arrival_us, command)
+            self.torque_ages.on_command(command)
         elif channel in TYPES:
             self.hops.add(channel, arrival_us, TYPES[channel].decode(data))
         elif channel == "TRIAL_EVENT":
@@ -129,6 +173,7 @@ def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s
                      f"min {rates.min():.0f}")
     servo = seen.hops.latencies_us["WAM_STATE", "WAM_COMMAND"]
     lines.append(f"servo step (a WAM_STATE to the WAM_COMMAND computed from it): {percentiles_ms(servo)}")
+    lines.append(f"torques applied, steps after their state (lockstep: always 1): {seen.torque_ages.summary()}")
     if ("servo", "on_wam_state", "max") in seen.handler_ms:
         lines.append(f"  of which the servo's own handler: worst 1 s window's p99 "
                      f"{seen.handler_ms['servo', 'on_wam_state', 'p99']:.2f} ms, longest "

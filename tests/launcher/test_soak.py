@@ -74,3 +74,21 @@ def test_lost_messages_are_reported_by_service_against_its_own_count():
         seen.losses.add("WAM_STATE", state(0))
     assert "messages lost (each service's count of what it published against the log's): emulator 2 of 4" \
         in report(seen, 1, None, None)
+
+
+def test_each_applied_torque_is_aged_in_steps_from_the_state_it_was_computed_from():
+    seen = Observed()
+
+    def step(k: int, applied_from: int | None) -> None:
+        msg = WAM()
+        msg.utime, msg.safety = 2000 * k, WAM.SAFETY_ACTIVE
+        msg.command_utime = 2000 * applied_from + 500 if applied_from is not None else 0
+        seen.on_message("WAM_STATE", msg.encode(), msg.utime)
+        command = msgs.wam_command_t()  # the servo's answer to this state, 0.5 ms later
+        command.utime, command.state_utime = msg.utime + 500, msg.utime
+        seen.on_message("WAM_COMMAND", command.encode(), command.utime)
+
+    for k, applied_from in enumerate([None, 0, 1, 1, 3, 4, 4, 4]):  # late twice: once by 1 step, once by 2
+        step(k, applied_from)
+    assert dict(seen.torque_ages.steps) == {1: 4, 2: 2, 3: 1}
+    assert "1 step 57.14 %, 2 steps 28.57 %, 3 or more 14.29 % (7)" in report(seen, 1, None, None)
