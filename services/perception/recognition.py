@@ -19,6 +19,7 @@ object, coverage favours a smaller footprint (a cube's hidden corner looks like 
 model fitted by ICP still tells them apart.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -73,29 +74,60 @@ def recognise(candidate: Candidate, table2world: np.ndarray, templates: Template
     points_m = candidate.points_m[::math.ceil(len(candidate.points_m) / params.max_points)]
     local = (points_m - table2world[:3, 3]) @ table2world[:3, :3]
     centre = ((candidate.centre_m - table2world[:3, 3]) @ table2world[:3, :3])[:2]
-    size, s, tol = templates.grid_cells, params.search_cells, params.tolerance_m
+    size, s = templates.grid_cells, params.search_cells
     cells = np.round((local[:, :2] - centre) / templates.cell_m).astype(int) + size // 2
     seen = np.zeros((size + 2 * s, size + 2 * s), bool)
     on_grid = np.all((cells >= -s) & (cells < size + s), axis=1)
     seen[tuple((cells[on_grid] + s).T)] = True
     seen = ndimage.binary_dilation(seen, np.ones((3, 3), bool))  # the gaps between the camera's points
-    upper_lo, upper_hi = templates.upper_lo_m[near] - tol, templates.upper_hi_m[near] + tol
-    lower_lo, lower_hi = templates.lower_lo_m[near] - tol, templates.lower_hi_m[near] + tol
-    interior = templates.upper_lo_m[near] > params.visible_above_m
-    best, shift = np.full(near.size, -1.0), np.zeros((near.size, 2))
-    for a in range(-s, s + 1):
-        for b in range(-s, s + 1):
-            i, j = cells[:, 0] - a, cells[:, 1] - b
-            valid = (i >= 0) & (i < size) & (j >= 0) & (j < size)
-            i, j, h = i[valid], j[valid], local[valid, 2]
-            on_surface = ((upper_lo[:, i, j] <= h) & (h <= upper_hi[:, i, j])
-                          | (lower_lo[:, i, j] <= h) & (h <= lower_hi[:, i, j]))
-            covered = (interior & seen[s + a:s + a + size, s + b:s + b + size]).sum(axis=(1, 2))
-            scores = on_surface.sum(axis=1) / len(local) * covered / interior.sum(axis=(1, 2))
-            better = scores > best
-            best[better], shift[better] = scores[better], (a, b)
+    grids = _flat_grids(templates, params.tolerance_m, params.visible_above_m)
+    shifts = _shifts(s)
+    # every shift at once: each point's cell in each shifted template (the padding cell, where no
+    # surface is, for one off the grid), and the cells of each shifted footprint the points cover
+    on_cell = _flat_cells(cells, shifts, size)  # (shifts, points)
+    covered_cell = _flat_cells(np.argwhere(seen) - s, shifts, size)  # (shifts, seen cells)
+    h = local[:, 2]
+    upper_lo, upper_hi, lower_lo, lower_hi = (np.take(grid[near], on_cell, axis=1) for grid in grids[:4])
+    on_surface = np.count_nonzero((upper_lo <= h) & (h <= upper_hi) | (lower_lo <= h) & (h <= lower_hi), axis=2)
+    covered = np.count_nonzero(np.take(grids[4][near], covered_cell, axis=1), axis=2)  # (K, shifts)
+    scores = on_surface / len(local) * covered / grids[5][near, None]
+    scores = np.where(np.isnan(scores), -np.inf, scores)  # a template without interior never wins
+    best_shift = np.argmax(scores, axis=1)  # the first of the best, in the order the shifts are listed
+    best = scores[np.arange(near.size), best_shift]
+    shift = np.where(np.isfinite(best)[:, None], shifts[best_shift], 0)
+    best = np.where(np.isfinite(best), best, -1.0)
     order = np.argsort(-best, kind="stable")
     each_type = np.sort(np.unique(templates.type_index[near[order]], return_index=True)[1])  # its best template
     return [Match(int(templates.type_index[near[k]]), float(templates.yaw_rad[near[k]]),
                   centre + shift[k] * templates.cell_m, float(best[k]))
             for k in order[each_type[:params.hypotheses]] if best[k] >= params.min_score]
+
+
+def _flat_cells(cells: np.ndarray, shifts: np.ndarray, size: int) -> np.ndarray:
+    """(shifts, cells) flat indices into a size x size grid of the cells (N, 2) less each shift (S, 2),
+    size * size (the padding cell) off the grid."""
+    i, j = cells[:, 0] - shifts[:, :1], cells[:, 1] - shifts[:, 1:]
+    return np.where((i >= 0) & (i < size) & (j >= 0) & (j < size), i * size + j, size * size)
+
+
+@functools.cache
+def _shifts(cells: int) -> np.ndarray:
+    """(S, 2) every shift of up to ``cells`` each way, the second coordinate varying fastest."""
+    steps = np.arange(-cells, cells + 1)
+    return np.stack(np.meshgrid(steps, steps, indexing="ij"), axis=-1).reshape(-1, 2)
+
+
+@functools.lru_cache(maxsize=8)
+def _flat_grids(templates: Templates, tolerance_m: float, visible_above_m: float) -> tuple[np.ndarray, ...]:
+    """The templates' surface ranges widened by the tolerance and their footprints' interiors, each
+    (K, cells + 1) with a padding cell last that no point is on and no footprint covers, and the
+    interiors' sizes (K,): what every candidate is scored against, worked out once."""
+    count = len(templates.yaw_rad)
+
+    def flat(grid: np.ndarray, pad: float) -> np.ndarray:
+        return np.concatenate([grid.reshape(count, -1), np.full((count, 1), pad)], axis=1)
+
+    interior = templates.upper_lo_m > visible_above_m
+    return (flat(templates.upper_lo_m - tolerance_m, np.inf), flat(templates.upper_hi_m + tolerance_m, -np.inf),
+            flat(templates.lower_lo_m - tolerance_m, np.inf), flat(templates.lower_hi_m + tolerance_m, -np.inf),
+            flat(interior, False), interior.sum(axis=(1, 2)))

@@ -5,13 +5,14 @@ import math
 
 import numpy as np
 import pytest
+from scipy import ndimage
 from scipy.spatial.transform import Rotation
 
 from ait.model_library import Box, load_object
 from services.perception.plane import Plane
-from services.perception.recognition import recognise, table2world_from_plane
+from services.perception.recognition import RecognitionParams, recognise, table2world_from_plane
 from services.perception.refine import best_detection, refine, resting_pose
-from services.perception.segment import candidates
+from services.perception.segment import Candidate, candidates
 from services.perception.templates import load_templates, primitive_surface, surface_points
 
 FLAT = Plane(np.array([0.0, 0.0, 1.0]), 0.0)
@@ -77,3 +78,55 @@ def test_a_shape_no_type_has_is_unknown(templates):
     table2world = table2world_from_plane(FLAT)
     proposed = recognise(candidate, table2world, templates)
     assert best_detection(candidate, proposed, templates, table2world) is None, "as high as a 5 cm cube, but long"
+
+
+def scores_shift_by_shift(candidate, table2world, templates, params=RecognitionParams()):
+    """Each template's best score and shift, trying the shifts one after the other: what
+    ``recognise`` works out for every shift at once."""
+    near = np.flatnonzero(np.abs(templates.top_m - candidate.height_m) <= params.height_window_m)
+    points_m = candidate.points_m[::math.ceil(len(candidate.points_m) / params.max_points)]
+    local = (points_m - table2world[:3, 3]) @ table2world[:3, :3]
+    centre = ((candidate.centre_m - table2world[:3, 3]) @ table2world[:3, :3])[:2]
+    size, s, tol = templates.grid_cells, params.search_cells, params.tolerance_m
+    cells = np.round((local[:, :2] - centre) / templates.cell_m).astype(int) + size // 2
+    seen = np.zeros((size + 2 * s, size + 2 * s), bool)
+    on_grid = np.all((cells >= -s) & (cells < size + s), axis=1)
+    seen[tuple((cells[on_grid] + s).T)] = True
+    seen = ndimage.binary_dilation(seen, np.ones((3, 3), bool))
+    interior = templates.upper_lo_m[near] > params.visible_above_m
+    best, shift = np.full(near.size, -1.0), np.zeros((near.size, 2))
+    for a in range(-s, s + 1):
+        for b in range(-s, s + 1):
+            i, j = cells[:, 0] - a, cells[:, 1] - b
+            valid = (i >= 0) & (i < size) & (j >= 0) & (j < size)
+            i, j, h = i[valid], j[valid], local[valid, 2]
+            upper_lo, upper_hi = templates.upper_lo_m[near] - tol, templates.upper_hi_m[near] + tol
+            lower_lo, lower_hi = templates.lower_lo_m[near] - tol, templates.lower_hi_m[near] + tol
+            on_surface = ((upper_lo[:, i, j] <= h) & (h <= upper_hi[:, i, j])
+                          | (lower_lo[:, i, j] <= h) & (h <= lower_hi[:, i, j]))
+            covered = (interior & seen[s + a:s + a + size, s + b:s + b + size]).sum(axis=(1, 2))
+            scores = on_surface.sum(axis=1) / len(local) * covered / interior.sum(axis=(1, 2))
+            better = scores > best
+            best[better], shift[better] = scores[better], (a, b)
+    return near, best, centre + shift * templates.cell_m
+
+
+def test_every_shift_at_once_scores_as_shift_by_shift(templates):
+    rng = np.random.default_rng(4)
+    table2world = table2world_from_plane(FLAT)
+    for type_name, height_m in [("cube_50mm", 0.025), ("cube_75mm", 0.0375), ("ball_75mm", 0.0375)]:
+        model = load_object(type_name)
+        points = seen_points(*surface_points(model, 0.005), height_m, (0.5, -0.2), rng.uniform(0, 90), rng)
+        [candidate] = candidates(points, FLAT)
+        for offset in rng.normal(0.0, 0.006, (4, 3)):  # the centre off by up to a few cells, the top by mm
+            moved = Candidate(candidate.points_m + offset, candidate.box_min_m, candidate.box_max_m,
+                              candidate.height_m + offset[2])
+            near, best, xy = scores_shift_by_shift(moved, table2world, templates)
+            matches = recognise(moved, table2world, templates, RecognitionParams(hypotheses=len(templates.types)))
+            assert matches, type_name
+            for match in matches:
+                [k] = [k for k in range(near.size) if templates.type_index[near[k]] == match.type_index
+                       and best[k] == match.score and templates.yaw_rad[near[k]] == match.yaw_rad]
+                assert match.xy_m == pytest.approx(xy[k], abs=1e-12)
+                of_type = templates.type_index[near] == match.type_index
+                assert match.score == best[of_type].max()
