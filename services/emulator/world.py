@@ -104,6 +104,7 @@ class World:
         # _hand_joints), the F/T sensor's joint
         self._read_joints = (*self._arm_joints, *self._hand_joints, self.robot.ft_joint)
         self._joints: _JointReading | None = None  # of the physics as it is; None once it changed
+        self._contacts: tuple | None = None  # the robot's contact points, likewise
         self._sensor_in_tool = self._tool_links.index(self.robot.ft_joint)
         self._arm_velocity_motors_off = False  # whether the arm's velocity motors are known to be off
         self._hand_drives_set: dict[int, tuple] = {}  # control mode: (joints, targets, forces) last set
@@ -151,7 +152,7 @@ class World:
         self._drive_hand(hand, self._joint_reading().hand)
         for _ in range(self.substeps):
             pybullet.stepSimulation(physicsClientId=client)
-        self._joints = None
+        self._changed()
 
     def arm_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Joint positions (7,) rad and velocities (7,) rad/s of J1..J7, read-only: the same arrays
@@ -175,7 +176,7 @@ class World:
 
     def set_arm(self, q: np.ndarray) -> None:
         self.robot.set_arm_positions(q)
-        self._joints = None
+        self._changed()
         self._arm_velocity_motors_off = False  # set them again after a reset, to be sure
 
     # --- the scene -----------------------------------------------------------------------------------
@@ -185,6 +186,7 @@ class World:
             scene = load_scene(scene_name)
         except ModelLibraryError as exc:
             raise SceneError(f"cannot load scene {scene_name!r}: {exc}") from None
+        self._changed()
         poses = self.description.arm.poses_rad
         pose = start_pose if start_pose in poses else scene.robot_start
         for name in list(self._bodies):
@@ -203,6 +205,7 @@ class World:
         except ModelLibraryError as exc:
             raise SceneError(f"unknown object type {type_name!r}: {exc}") from None
         self._check_pose(name, position)
+        self._changed()
         body = builder.spawn(self.client, model, position, orientation)
         self._refuse_if_overlapping(name, body,
                                     on_refusal=lambda: pybullet.removeBody(body, physicsClientId=self.client))
@@ -210,6 +213,7 @@ class World:
 
     def remove(self, name: str) -> None:
         body = self._body(name)
+        self._changed()
         pybullet.removeBody(body.id, physicsClientId=self.client)
         del self._bodies[name]
 
@@ -217,11 +221,13 @@ class World:
         body = self._body(name)
         self._check_pose(name, position)
         old = builder.object_pose(self.client, body.id)
+        self._changed()
         builder.place(self.client, body.id, position, orientation)
         self._refuse_if_overlapping(name, body.id, on_refusal=lambda: builder.place(self.client, body.id, *old))
 
     def truth(self) -> list[BodyTruth]:
-        touching_hand = self._touching(self.robot.body, self._hand_links)
+        robot = self.robot.body
+        touching_hand = {p[2] for p in self._robot_contacts() if p[2] != robot and p[3] in self._hand_links}
         table = [body.id for body in self._bodies.values() if body.type == "table"]
         touching_table = {other for table_id in table for other in self._touching(table_id, None)}
         out = []
@@ -270,10 +276,20 @@ class World:
 
     def _contact_force(self, links) -> float:
         """Normal force (N) that bodies other than the robot press on these links with."""
-        return float(sum(p[9] for link in links
-                         for p in pybullet.getContactPoints(bodyA=self.robot.body, linkIndexA=link,
-                                                            physicsClientId=self.client)
-                         if p[2] != self.robot.body))
+        robot, contacts = self.robot.body, self._robot_contacts()
+        return float(sum(p[9] for link in links for p in contacts if p[3] == link and p[2] != robot))
+
+    def _robot_contacts(self) -> tuple:
+        """The robot's contact points (PyBullet's, the robot as body A), queried once per physics
+        state: HAND_STATE and SIM_TRUTH share them."""
+        if self._contacts is None:
+            self._contacts = pybullet.getContactPoints(bodyA=self.robot.body, physicsClientId=self.client)
+        return self._contacts
+
+    def _changed(self) -> None:
+        """The physics moved on (a step) or was changed (a reset, an object spawned, removed, placed):
+        what was read of it is read again."""
+        self._joints = self._contacts = None
 
     def _joint_reading(self) -> "_JointReading":
         """The joints as the physics has them, read once after each step or change."""
@@ -313,7 +329,7 @@ class World:
     def _reset_hand(self) -> None:
         for joint in (*self._spread, *self._inner, *self._outer):
             pybullet.resetJointState(self.robot.body, joint, 0.0, 0.0, physicsClientId=self.client)
-        self._joints = None
+        self._changed()
         self._hand_drives_set.clear()  # set them all again after a reset, to be sure
 
     def _tool_weight_in_sensor_frame(self) -> tuple[np.ndarray, np.ndarray]:

@@ -6,6 +6,8 @@ import pytest
 
 from ait.robot.description import load_description
 from ait.robot.pybullet_robot import load_robot
+from services.emulator.hand import MODE_VELOCITY, BarrettHand
+from services.emulator.safety import MotorOutput
 from services.emulator.world import World
 
 DESCRIPTION = load_description()
@@ -37,3 +39,51 @@ def test_each_drive_s_reflected_inertia_is_on_its_joint():
     assert added[-1] == pytest.approx(rotor[-1], rel=1e-6), "J7: nothing after it"
     assert np.all(added >= rotor * (1 - 1e-6))
     assert np.all(added <= np.cumsum(rotor[::-1])[::-1] + 1e-9), "at most all the drives after it"
+
+
+def test_the_joint_reading_is_the_physics_as_it_is_after_a_step_or_a_reset():
+    """A step reads the joints once and keeps the reading: a step or a reset that moves them reads
+    them again, and what the arm and hand report is PyBullet's own state."""
+    world = World(control_hz=500.0, substeps=1)
+    try:
+        world.reset("empty", "home")
+        home = world.arm_state()[0].copy()
+        world.reset("empty", "neutral")
+        q, qd = world.arm_state()
+        np.testing.assert_array_equal(q, DESCRIPTION.arm.poses_rad["neutral"])
+        assert not np.array_equal(q, home)
+        assert not q.flags.writeable, "shared until the physics changes: read-only"
+        hand = BarrettHand()
+        hand.command([MODE_VELOCITY] * 4, [1.0, 1.0, 1.0, 0.5], [1.0] * 4)  # close the fingers, spread
+        for _ in range(50):
+            world.step(MotorOutput(np.zeros(7), shorted=True), hand)
+        states = pybullet.getJointStates(world.robot.body, world._read_joints, physicsClientId=world.client)
+        q, qd = world.arm_state()
+        np.testing.assert_array_equal(q, [s[0] for s in states[:7]])
+        np.testing.assert_array_equal(qd, [s[1] for s in states[:7]])
+        reading = world.hand_state()
+        assert reading.inner_rad == tuple(s[0] for s in states[8:11])
+        assert reading.inner_rad[0] > 0.05, "the fingers closed"
+        world.reset("empty", "neutral")
+        assert world.hand_state().inner_rad == (0.0, 0.0, 0.0), "a reset opens the hand, read anew"
+    finally:
+        world.close()
+
+
+def test_hand_drives_are_set_again_after_a_reset():
+    """Drives equal to those already set are not sent again; a reset sends them all, so a hand held
+    still before the reset is held still after it."""
+    world = World(control_hz=500.0, substeps=1)
+    try:
+        world.reset("empty", "neutral")
+        hand = BarrettHand()
+        brake = MotorOutput(np.zeros(7), shorted=True)
+        world.step(brake, hand)
+        assert world._hand_drives_set, "the first step sets the drives"
+        world.reset("empty", "neutral")
+        assert not world._hand_drives_set
+        for _ in range(100):
+            world.step(brake, hand)
+        assert max(abs(a) for a in world.hand_state().inner_rad) < 1e-3, "the idle hand holds"
+    finally:
+        world.close()
