@@ -6,7 +6,13 @@ imported when the command line is parsed, so ``ait --help`` stays fast enough to
 
 import argparse
 import importlib
+import os
 import sys
+
+# before numpy loads: the rig's matrices are small, and OpenBLAS's worker threads spun after each
+# product for longer than the product took (perception's self filter: 5 ms of CPU a frame, 1.5 with
+# one thread); one thread also keeps the sums' order, so results, the same on any machine
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 SUBCOMMANDS = (
     "ait.runtime.cli",      # ait run, ait lockstep, ait services
