@@ -259,6 +259,8 @@ class Soak:
 
     def __init__(self, args, compose_path: Path, config: Path, rig_output):
         self.args, self.config, self.project_dir = args, config, compose_path.parent
+        # what each service publishes, to count what the log lost (read now: the config is temporary)
+        self.outputs = {name: load(name).outputs for name in (*RigConfig.load(config).names, "trials")}
         self.launcher = subprocess.Popen(
             [sys.executable, "-m", "ait.cli", "rig", "up", "--file", str(compose_path), "--config", str(config),
              "--except", "trials"], cwd=self.project_dir, stdout=rig_output, stderr=subprocess.STDOUT,
@@ -307,8 +309,7 @@ class Soak:
         """Rates, faults and hops from the logger's stamps over the soak's span."""
         if self.log is None:
             return
-        rig = RigConfig.load(self.config)
-        self.seen.losses = Losses({name: load(name).outputs for name in (*rig.names, "trials")})
+        self.seen.losses = Losses(self.outputs)
         events = lcm.EventLog(str(self.log), "r")
         try:
             for event in events:
