@@ -31,6 +31,7 @@ from ait.rig.config import RigConfig
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm
 from ait.study.protocols import PROTOCOLS
+from ait.tools.health import wait_until_running
 from ait.tools.latency import TYPES, Hops, hop_figures, table
 from ait.tools.losses import Losses
 from services import load
@@ -41,7 +42,8 @@ FAULTS = {WAM.SAFETY_FAULT_VELOCITY: "velocity", WAM.SAFETY_FAULT_TIMEOUT: "watc
           WAM.SAFETY_FAULT_TORQUE: "torque"}
 ENDINGS = {msgs.trial_event_t.EVENT_SUCCESS: "success", msgs.trial_event_t.EVENT_FAILURE: "failure",
            msgs.trial_event_t.EVENT_TIMEOUT: "timeout"}
-SETTLE_S = 15.0  # from the launch to the first block: every service up, the templates loaded
+START_TIMEOUT_S = 180.0  # for every service to run: the first start of perception builds its templates
+SETTLE_S = 3.0  # from every service running to the first block
 LIVE = ("HEARTBEAT", "TRIAL_EVENT")  # heard as they come; the rest is read from the log
 
 
@@ -246,6 +248,9 @@ def soak(args, compose_path: Path) -> int:
             run = Soak(args, compose_path, config, rig_output)
             try:
                 run.listen()
+            except RuntimeError as error:  # the rig did not come up
+                print(f"ait rig soak: {error}; the rig's output: {output}", file=sys.stderr)
+                return 2
             finally:
                 run.stop()
     run.read_log()
@@ -280,6 +285,8 @@ class Soak:
             self.seen.on_message(channel, data, wall_utime())
 
     def listen(self) -> None:
+        wait_until_running(set(self.outputs) - {"trials"}, START_TIMEOUT_S, self.args.url,
+                           alive=lambda: self.launcher.poll() is None)
         settled = time.monotonic() + SETTLE_S
         while time.monotonic() < settled and self.launcher.poll() is None:
             self._handle()

@@ -22,7 +22,6 @@ import tempfile
 import time
 from pathlib import Path
 
-from ait import msgs
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm
 from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
@@ -34,6 +33,7 @@ from ait.study.runner import (
     block_rig,
     scored,
 )
+from ait.tools.health import wait_until_running
 from services import load
 
 START_TIMEOUT_S = 120.0  # the first start of perception builds its template cache
@@ -88,32 +88,13 @@ def run_started_block(config: StudyConfig, obj: str, mode: str, decoder_path: Pa
                 cwd=compose_path.parent, stdout=rig_output, stderr=subprocess.STDOUT, start_new_session=True,
                 env={**os.environ, "LCM_DEFAULT_URL": url})
             try:
-                _wait_until_running(url, set(rig.names) - {experimenter}, launcher)
+                wait_until_running(set(rig.names) - {experimenter}, START_TIMEOUT_S, url,
+                                   alive=lambda: launcher.poll() is None)
                 return run_realtime_block(config, obj, mode, url, on_progress=on_progress, rig_config=rig_config)
             finally:
                 if launcher.poll() is None:
                     os.killpg(launcher.pid, signal.SIGINT)
                 launcher.wait(timeout=60)
-
-
-def _wait_until_running(url: str, names: set[str], launcher: subprocess.Popen) -> None:
-    lc = open_lcm(url)
-    running: set[str] = set()
-
-    def on_heartbeat(channel: str, data: bytes) -> None:
-        beat = msgs.heartbeat_t.decode(data)
-        if beat.state in (msgs.heartbeat_t.STATE_RUNNING, msgs.heartbeat_t.STATE_DEGRADED):
-            running.add(beat.name)
-
-    lc.subscribe("HEARTBEAT", on_heartbeat)
-    deadline = time.monotonic() + START_TIMEOUT_S
-    while not names <= running:
-        if launcher.poll() is not None:
-            raise RuntimeError(f"the block's rig exited with {launcher.returncode} before it ran")
-        if time.monotonic() > deadline:
-            raise RuntimeError(f"the block's rig did not start within {START_TIMEOUT_S:g} s: "
-                               f"{', '.join(sorted(names - running))} not running")
-        lc.handle_timeout(200)
 
 
 def run_realtime_block(config: StudyConfig, obj: str, mode: str, url: str | None = None,

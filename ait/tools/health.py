@@ -6,6 +6,7 @@ rig: the service runs and its messages reach the bus.
 
 import sys
 import time
+from collections.abc import Callable, Iterable
 
 from ait.msgs import heartbeat_t
 from ait.runtime.transport import LcmUnavailable, bus_url, open_lcm
@@ -67,6 +68,35 @@ def latest_heartbeat(name: str, timeout_s: float, url: str | None = None) -> hea
     finally:
         lc.unsubscribe(subscription)
     return heard[-1] if heard else None
+
+
+def wait_until_running(names: Iterable[str], timeout_s: float, url: str | None = None,
+                       alive: Callable[[], bool] = lambda: True) -> None:
+    """Returns once every service of ``names`` has sent a healthy heartbeat; raises RuntimeError,
+    naming those that have not, after ``timeout_s`` or as soon as ``alive()`` is false (the
+    launcher of the services has exited)."""
+    waiting = set(names)
+    lc = open_lcm(url)
+
+    def on_heartbeat(_channel, data):
+        try:
+            heartbeat = heartbeat_t.decode(data)
+        except ValueError:
+            return
+        if heartbeat.state in HEALTHY_STATES:
+            waiting.discard(heartbeat.name)
+
+    subscription = lc.subscribe("HEARTBEAT", on_heartbeat)
+    deadline = time.monotonic() + timeout_s
+    try:
+        while waiting:
+            if not alive():
+                raise RuntimeError(f"the rig exited before {', '.join(sorted(waiting))} ran")
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"{', '.join(sorted(waiting))} not running within {timeout_s:g} s")
+            lc.handle_timeout(200)
+    finally:
+        lc.unsubscribe(subscription)
 
 
 def describe(heartbeat: heartbeat_t) -> str:

@@ -74,3 +74,16 @@ def test_silence_is_unhealthy_once_the_timeout_has_passed():
     assert 1 <= time.monotonic() - started < 5
     assert result.returncode == 1
     assert "unhealthy: no heartbeat from servo within 1 s" in result.stderr
+
+
+def test_waiting_for_a_rig_returns_once_every_service_runs_and_names_those_that_do_not():
+    from ait.tools.health import wait_until_running
+
+    url = private_url()
+    with heartbeats(url, "servo", heartbeat_t.STATE_RUNNING), heartbeats(url, "camera", heartbeat_t.STATE_DEGRADED):
+        wait_until_running(["servo", "camera"], timeout_s=5, url=url)
+        with heartbeats(url, "perception", heartbeat_t.STATE_STARTING):
+            with pytest.raises(RuntimeError, match="^perception not running within 0.5 s"):
+                wait_until_running(["servo", "perception"], timeout_s=0.5, url=url)
+        with pytest.raises(RuntimeError, match="the rig exited before assist ran"):
+            wait_until_running(["assist"], timeout_s=5, url=url, alive=lambda: False)
