@@ -4,6 +4,7 @@ cube found at its pose from the sides a camera sees, and a shape no type fits le
 import math
 
 import numpy as np
+import open3d as o3d
 import pytest
 from scipy import ndimage
 from scipy.spatial.transform import Rotation
@@ -11,7 +12,7 @@ from scipy.spatial.transform import Rotation
 from ait.model_library import Box, load_object
 from services.perception.plane import Plane
 from services.perception.recognition import RecognitionParams, recognise, table2world_from_plane
-from services.perception.refine import best_detection, refine, resting_pose
+from services.perception.refine import _model, best_detection, fitness, refine, resting_pose
 from services.perception.segment import Candidate, candidates
 from services.perception.templates import load_templates, primitive_surface, surface_points
 
@@ -130,3 +131,20 @@ def test_every_shift_at_once_scores_as_shift_by_shift(templates):
                 assert match.xy_m == pytest.approx(xy[k], abs=1e-12)
                 of_type = templates.type_index[near] == match.type_index
                 assert match.score == best[of_type].max()
+
+
+def test_the_fit_is_open3d_evaluate_registration_fitness_on_a_tree_kept_per_type(templates):
+    rng = np.random.default_rng(6)
+    t = templates.types.index("cube_75mm")
+    model, tree = _model(templates, t)
+    assert _model(templates, t)[1] is tree, "built once per type"
+    points, _ = templates.model(t)
+    seen = points[rng.integers(len(points), size=400)] + rng.normal(0.0, 0.004, (400, 3)) + (0.5, -0.2, 0.04)
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(seen))
+    for _ in range(5):
+        world2model = np.eye(4)
+        world2model[:3, :3] = Rotation.from_rotvec(rng.normal(0.0, 0.02, 3)).as_matrix()
+        world2model[:3, 3] = -np.array([0.5, -0.2, 0.04]) + rng.normal(0.0, 0.004, 3)
+        expected = o3d.pipelines.registration.evaluate_registration(cloud, model, 0.006, world2model).fitness
+        assert 0.05 < expected < 1.0
+        assert fitness(seen, tree, 0.006, world2model) == pytest.approx(expected, abs=1e-9)
