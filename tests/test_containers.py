@@ -21,6 +21,7 @@ import shutil
 import subprocess
 import time
 from collections import Counter
+from datetime import UTC, datetime
 from pathlib import Path
 
 import lcm
@@ -115,22 +116,41 @@ def realtime() -> list[str]:
     return []
 
 
-def read_log(path: Path, start_us: int, end_us: int) -> tuple[Counter, Counter, list[msgs.trial_event_t]]:
-    """Messages per channel and heartbeats per service stamped by the logger within the span, and
-    every trial event of the log."""
-    channels, beats, events = Counter(), Counter(), []
+def read_log(path: Path, start_us: int, end_us: int):
+    """Messages per channel and heartbeats per service stamped by the logger within the span, every
+    trial event of the log, and when each service's first running heartbeat arrived (wall us)."""
+    channels, beats, events, running_us = Counter(), Counter(), [], {}
     log = lcm.EventLog(str(path), "r")
     try:
         for event in log:
             if event.channel == "TRIAL_EVENT":
                 events.append(E.decode(event.data))
+            elif event.channel == "HEARTBEAT":
+                beat = msgs.heartbeat_t.decode(event.data)
+                if beat.state == msgs.heartbeat_t.STATE_RUNNING:
+                    running_us.setdefault(beat.name, event.timestamp)
+                if start_us <= event.timestamp < end_us:
+                    beats[beat.name] += 1
             if start_us <= event.timestamp < end_us:
                 channels[event.channel] += 1
-                if event.channel == "HEARTBEAT":
-                    beats[msgs.heartbeat_t.decode(event.data).name] += 1
     finally:
         log.close()
-    return channels, beats, events
+    return channels, beats, events, running_us
+
+
+def container_starts() -> dict[str, int]:
+    """When each of the project's containers started (wall us)."""
+    ids = subprocess.run(["docker", "ps", "-q", "--filter", f"label=com.docker.compose.project={PROJECT}"],
+                         capture_output=True, text=True, check=True).stdout.split()
+    lines = subprocess.run(["docker", "inspect", "--format",
+                            '{{index .Config.Labels "com.docker.compose.service"}} {{.State.StartedAt}}', *ids],
+                           capture_output=True, text=True, check=True).stdout.splitlines()
+    starts = {}
+    for name, stamp in (line.split() for line in lines):
+        seconds, _, fraction = stamp.rstrip("Z").partition(".")
+        at = datetime.fromisoformat(seconds).replace(tzinfo=UTC)
+        starts[name] = int(at.timestamp()) * 1_000_000 + int((fraction + "000000")[:6])
+    return starts
 
 
 def describe(event: msgs.trial_event_t) -> str:
@@ -182,15 +202,13 @@ def test_the_containerised_rig_publishes_every_channel_at_its_rate_and_completes
         up = run_script(["up", "-d"], env, output, UP_TIMEOUT_S)
         assert up.returncode == 0, f"scripts/containers up -d failed:\n{tail(output)}"
         containers_up = time.monotonic()
-        figures.append(f"build and start (scripts/containers up -d): {containers_up - began:.0f} s")
+        figures.append(f"scripts/containers up -d (the image's build included): {containers_up - began:.0f} s")
 
         everyone = lambda: set(services) <= set(listener.first_running)  # noqa: E731
         assert listener.wait(everyone, RUNNING_TIMEOUT_S), \
             f"no running heartbeat from {sorted(set(services) - set(listener.first_running))} within " \
             f"{RUNNING_TIMEOUT_S:.0f} s; containers: {container_states()}"
-        firsts = {name: at - containers_up for name, at in listener.first_running.items() if name in services}
-        figures.append("first running heartbeat after the containers started: "
-                       + ", ".join(f"{name} {s:.1f} s" for name, s in sorted(firsts.items(), key=lambda kv: kv[1])))
+        started_us = container_starts()
 
         listener.handle_for(5.0)  # the first frames through perception
         window_start_us = time.time_ns() // 1000
@@ -211,7 +229,12 @@ def test_the_containerised_rig_publishes_every_channel_at_its_rate_and_completes
         logger.wait(timeout=10)
         print("\n" + "\n".join(figures))
 
-    channels, beats, events = read_log(log_path, window_start_us, window_end_us)
+    channels, beats, events, running_us = read_log(log_path, window_start_us, window_end_us)
+    firsts = {name: (running_us[name] - started_us[name]) / 1e6 for name in services if name in running_us}
+    all_running_s = (max(running_us[name] for name in firsts) - min(started_us.values())) / 1e6
+    print(f"from each container's start to its first running heartbeat at the host (all of them "
+          f"{all_running_s:.1f} s after the first container started): "
+          + ", ".join(f"{name} {s:.1f} s" for name, s in sorted(firsts.items(), key=lambda kv: kv[1])))
     window_s = (window_end_us - window_start_us) / 1e6
     measured = {name: channels[name] / window_s for name in rates}
     print(f"rates over {window_s:.0f} s at a listener on the host (nominal): "
