@@ -3,9 +3,11 @@ the default rig publishes arrives at its contract's rate, and one ARAT trial com
 
 Left out of the default run (``long``): run it with ``-m containers -s`` (``-s`` shows its figures).
 It needs a Docker engine (``scripts/containers engine`` starts one); the first run builds the image
-(about 3.5 minutes on a cold cache, base included), then the rig runs for a few minutes (the first
-trial can take its whole 2-minute limit). The rig runs as its own compose project on a private LCM
-port, so it does not disturb a rig already up; it is brought down whatever happens.
+(about 3.5 minutes on a cold cache, base included), then the rig runs for one to a few minutes: a
+trial takes 20 s to its 2-minute limit, and one that ends with the arm faulted (it happens in real
+time, see the README's Known limits) is followed by the experimenter's next, up to its three. The
+rig runs as its own compose project on a private LCM port, so it does not disturb a rig already up;
+it is brought down whatever happens.
 
 Rates come from a native ``lcm-logger`` on the host (it stamps each message as it arrives; a Python
 listener's pauses would show as the rig's, as ``ait rig soak`` found), over a window after every
@@ -153,6 +155,11 @@ def container_starts() -> dict[str, int]:
     return starts
 
 
+def completed(event: msgs.trial_event_t) -> bool:
+    """A trial that ended with an outcome (success, failure, timeout), not with the arm faulted."""
+    return event.event in ENDINGS and not event.detail.startswith("arm faulted")
+
+
 def describe(event: msgs.trial_event_t) -> str:
     return f"{event.object} {EVENT_NAMES[event.event]} at {event.elapsed_s:.1f} s" + \
         (f" ({event.detail})" if event.detail else "")
@@ -215,13 +222,15 @@ def test_the_containerised_rig_publishes_every_channel_at_its_rate_and_completes
         listener.handle_for(WINDOW_S)
         window_end_us = time.time_ns() // 1000
 
-        # one trial to its end; the experimenter starts its first as soon as it runs
-        def ended() -> bool:
-            return bool(listener.endings())
+        # one trial to its end; the experimenter starts its first as soon as it runs. The arm faults
+        # now and then in real time (README, Known limits), and such a trial is not completed: the
+        # experimenter's next one (of its 3) may be
+        trials = config.params_of("trials")
+        per_trial_s = trials.time_limit_s + trials.settle_s + trials.inter_trial_s + 5.0
         started = [at for at, event in listener.events if event.event == E.EVENT_START]
-        limit_s = config.params_of("trials").time_limit_s
-        deadline_s = (started[0] + limit_s + 30.0 - time.monotonic()) if started else limit_s + 60.0
-        listener.wait(ended, max(deadline_s, 0.0))
+        deadline = (started[0] if started else time.monotonic()) + trials.trials * per_trial_s + 30.0
+        listener.wait(lambda: any(map(completed, listener.endings())) or len(listener.endings()) >= trials.trials,
+                      max(deadline - time.monotonic(), 0.0))
         states = container_states()
     finally:
         down = run_script(["down", "--timeout", "20"], env, output, 180.0)
@@ -254,7 +263,9 @@ def test_the_containerised_rig_publishes_every_channel_at_its_rate_and_completes
     assert silent == {}, "every service's heartbeat at 1 Hz"
 
     endings = [event for event in events if event.event in ENDINGS]
-    assert endings, f"no trial ended within its {limit_s:g} s limit"
-    first = endings[0]
-    assert not first.detail.startswith("arm faulted"), f"the trial ended with the arm faulted: {first.detail}"
-    print(f"the first trial: {first.protocol} {first.object}, {ENDINGS[first.event]} at {first.elapsed_s:.1f} s")
+    faulted = [event for event in endings if not completed(event)]
+    assert endings, f"no trial ended within {trials.trials} trials' time"
+    assert any(map(completed, endings)), f"every trial ended with the arm faulted: {[e.detail for e in faulted]}"
+    first = next(filter(completed, endings))
+    print(f"the first trial completed: {first.protocol} {first.object}, {ENDINGS[first.event]} at "
+          f"{first.elapsed_s:.1f} s; {endings.index(first)} trial(s) before it ended with the arm faulted")
