@@ -72,7 +72,10 @@ def points_from_depth(depth_m: np.ndarray, intrinsics: Intrinsics,
     into the row-major image, so that later stages can go back to the image."""
     pixels = np.flatnonzero(depth_m)
     z = depth_m.reshape(-1)[pixels]
-    return world_rays(intrinsics, camera2world)[pixels] * z[:, None] + camera2world[:3, 3], pixels
+    points = world_rays(intrinsics, camera2world)[pixels]  # a copy, scaled and shifted in place
+    points *= z[:, None]
+    points += camera2world[:3, 3]
+    return points, pixels
 
 
 def world_rays(intrinsics: Intrinsics, camera2world: np.ndarray) -> np.ndarray:
