@@ -30,58 +30,62 @@ import numpy as np
 import pybullet
 
 from ait import msgs
-from ait.runtime.lockstep import Lockstep
+from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
 from services import load
 
 AIT = str(Path(sys.executable).with_name("ait"))
 SCENE, START_POSE = "arat_cube_50mm", "neutral"
 
 
+TIMINGS = {"step": [], "physics": [], "publish_hand": [], "publish_truth": []}  # ms of the last run
+_physics_s = [0.0]  # stepSimulation's share of the task being timed
+
+
+class TimedEmulator(load("emulator")):
+    """The emulator with each task timed, and stepSimulation's part of the step."""
+
+    def _timed(self, name: str, task, now: int, dt: float) -> None:
+        _physics_s[0] = 0.0
+        started = time.perf_counter()
+        task(now, dt)
+        TIMINGS[name].append(time.perf_counter() - started)
+        if name == "step":
+            TIMINGS["physics"].append(_physics_s[0])
+
+    def step(self, now, dt):
+        self._timed("step", super().step, now, dt)
+
+    def publish_hand(self, now, dt):
+        self._timed("publish_hand", super().publish_hand, now, dt)
+
+    def publish_truth(self, now, dt):
+        self._timed("publish_truth", super().publish_truth, now, dt)
+
+
 def lockstep_steps(steps: int = 5000, servo: bool = False) -> dict:
-    emulator = load("emulator")
-    timings = {"step": [], "physics": [], "publish_hand": [], "publish_truth": []}
-    physics = [0.0]
     step_simulation = pybullet.stepSimulation
 
     def timed_step_simulation(**kwargs):
         started = time.perf_counter()
         step_simulation(**kwargs)
-        physics[0] += time.perf_counter() - started
+        _physics_s[0] += time.perf_counter() - started
 
-    class Timed(emulator):
-        def _timed(self, name: str, task, now: int, dt: float) -> None:
-            physics[0] = 0.0
-            started = time.perf_counter()
-            task(now, dt)
-            timings[name].append(time.perf_counter() - started)
-            if name == "step":
-                timings["physics"].append(physics[0])
-
-        def step(self, now, dt):
-            self._timed("step", super().step, now, dt)
-
-        def publish_hand(self, now, dt):
-            self._timed("publish_hand", super().publish_hand, now, dt)
-
-        def publish_truth(self, now, dt):
-            self._timed("publish_truth", super().publish_truth, now, dt)
-
-    sim = Lockstep(seed=0)
-    sim.add(Timed, emulator.Params(scene=SCENE, start_pose=START_POSE))
-    if servo:
-        sim.add(load("servo"))
+    services = (f"{__name__}:TimedEmulator", *(("servo",) if servo else ()))
+    rig = RigConfig(services=services, objects_from="none").updated(
+        {"emulator": {"scene": SCENE, "start_pose": START_POSE}}, "bench_emulator")
     pybullet.stepSimulation = timed_step_simulation
     try:
-        with sim:
+        with compose(rig) as sim:
             sim.run_for(0.1)
-            for values in timings.values():
+            for values in TIMINGS.values():
                 values.clear()
             started = time.perf_counter()
             sim.run_for(steps * 0.002)
             wall = time.perf_counter() - started
     finally:
         pybullet.stepSimulation = step_simulation
-    out = {name: np.array(values) * 1e3 for name, values in timings.items()}
+    out = {name: np.array(values) * 1e3 for name, values in TIMINGS.items()}
     out["real_time_factor"] = steps * 0.002 / wall
     return out
 
