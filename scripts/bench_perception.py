@@ -27,7 +27,9 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy loads, as ait does in every rig process
+
+import numpy as np  # noqa: E402
 
 from ait import msgs
 from ait.model_library import load_scene
