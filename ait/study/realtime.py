@@ -31,6 +31,7 @@ from ait.study.runner import (
     StudyConfig,
     StudyResult,
     block_rig,
+    run_blocks,
     scored,
 )
 from ait.tools.health import wait_until_running
@@ -52,21 +53,10 @@ def trials_command(config: StudyConfig, obj: str, mode: str, url: str | None = N
 
 def run_started_study(config: StudyConfig, decoder_path: Path, compose_path: Path, output: Path,
                       on_progress=None) -> StudyResult:
-    """Every block of the study, in real time, each on a rig started for it; the rigs' output goes to
-    ``output``. ``on_progress(trials ended, label)`` about once a second."""
-    result = StudyResult()
-    for mode in config.modes:
-        for obj in config.object_names:
-            before = len(result.records)
-
-            def report(ended: int, wall_s: float, obj=obj, mode=mode, before=before) -> None:
-                if on_progress:
-                    on_progress(before + ended, f"{obj} {mode} real time")
-
-            pairs = run_started_block(config, obj, mode, decoder_path, compose_path, output, report)
-            result.records.extend(record for record, _ in pairs)
-            result.trials.extend(trial for _, trial in pairs)
-    return result
+    """Every block of the study, in real time, each on a rig started for it, in lockstep's order;
+    the rigs' output goes to ``output``. ``on_progress(trials ended, note)`` about once a second."""
+    return run_blocks(config, lambda obj, mode, report: run_started_block(
+        config, obj, mode, decoder_path, compose_path, output, report), on_progress, lambda wall_s: "real time")
 
 
 def run_started_block(config: StudyConfig, obj: str, mode: str, decoder_path: Path, compose_path: Path,

@@ -143,16 +143,28 @@ def run_study(config: StudyConfig, decoder_folder: Path, on_progress: Callable[[
               decoder_path: Path | None = None) -> StudyResult:
     """Every object in every mode, in that order; ``on_progress(trials ended so far, note)``."""
     decoder_path = decoder_path or decoder_file(config.profile, config.seed, decoder_folder)
+    return run_blocks(config, lambda obj, mode, report: run_block(config, obj, mode, decoder_path, report),
+                      on_progress, lambda virtual_s: f"{virtual_s:.0f} s virtual")
+
+
+Block = Callable[[str, str, Callable[[int, float], None]], list[tuple[dict, Trial]]]
+
+
+def run_blocks(config: StudyConfig, block: Block, on_progress: Callable[[int, str], None] | None,
+               clock: Callable[[float], str]) -> StudyResult:
+    """``block(obj, mode, report)`` for every object in every mode, in that order, into one result;
+    ``on_progress(trials ended so far, note)`` as each block reports ``(trials ended, s)``, the
+    seconds told by ``clock``."""
     result = StudyResult()
     for obj in config.object_names:
         for mode in config.modes:
             before = len(result.records)
 
-            def report(ended: int, virtual_s: float, obj=obj, mode=mode, before=before) -> None:
+            def report(ended: int, seconds: float, obj=obj, mode=mode, before=before) -> None:
                 if on_progress:
-                    on_progress(before + ended, f"{obj} {mode} {virtual_s:.0f} s virtual")
+                    on_progress(before + ended, f"{obj} {mode} {clock(seconds)}")
 
-            for record, trial in run_block(config, obj, mode, decoder_path, report):
+            for record, trial in block(obj, mode, report):
                 result.records.append(record)
                 result.trials.append(trial)
     return result

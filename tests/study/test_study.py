@@ -64,12 +64,17 @@ def test_the_command_refuses_an_object_the_protocol_lacks(capsys):
     assert "arat has no object block_wood" in capsys.readouterr().err
 
 
+def study_records(out: Path, *args: str) -> list[dict]:
+    """``ait study arat ARGS --out OUT``'s records, the command having succeeded."""
+    assert main(["study", "arat", *args, "--out", str(out)]) == 0
+    return [json.loads(line) for line in (out / "records.jsonl").read_text().splitlines()]
+
+
 @pytest.mark.slow
 def test_a_short_arat_study_with_the_trials_service(tmp_path, capsys):
     out = tmp_path / "study"
-    assert main(["study", "arat", "--subject", "1", "--modes", "ait,dc", "--trials", "1", "--seed", "0",
-                 "--objects", "cube_50mm", "--time-limit-s", "12", "--out", str(out)]) == 0
-    records = [json.loads(line) for line in (out / "records.jsonl").read_text().splitlines()]
+    records = study_records(out, "--subject", "1", "--modes", "ait,dc", "--trials", "1", "--seed", "0",
+                            "--objects", "cube_50mm", "--time-limit-s", "12")
     assert [(r["mode"], r["trial"]) for r in records] == [("ait", 0), ("dc", 0)]
     for r in records:
         assert r["outcome"] in ("SUCCESS", "FAILURE", "TIMEOUT")
@@ -96,9 +101,8 @@ def test_realtime_takes_one_mode_and_starts_the_trials_service_with_the_blocks_p
 @pytest.mark.network
 def test_a_realtime_study_starts_each_blocks_own_rig_and_stops_it(tmp_path, capsys):
     out = tmp_path / "study"
-    assert main(["study", "arat", "--realtime", "--start-rig", "--modes", "dc", "--trials", "1", "--seed", "2",
-                 "--objects", "cube_50mm,cube_25mm", "--time-limit-s", "5", "--out", str(out)]) == 0
-    records = [json.loads(line) for line in (out / "records.jsonl").read_text().splitlines()]
+    records = study_records(out, "--realtime", "--start-rig", "--modes", "dc", "--trials", "1", "--seed", "2",
+                            "--objects", "cube_50mm,cube_25mm", "--time-limit-s", "5")
     assert [(r["mode"], r["object"], r["seed"]) for r in records] == [("dc", "cube_50mm", 2), ("dc", "cube_25mm", 2)]
     assert all(r["outcome"] in ("SUCCESS", "FAILURE", "TIMEOUT") and r["path_length_m"] > 0 for r in records)
     rigs = (out / "rigs.out").read_text()
