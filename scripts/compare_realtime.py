@@ -8,6 +8,7 @@ effort (path length, sub-movements) from both, the success count per mode and wa
 studies and a picture per object of their hand paths, side by side, to --out.
 
 Usage: python scripts/compare_realtime.py [--seed 0] [--trials 2] [--modes ait,dc] [--objects ...] [--vision]
+                                          [--time-limit-s T]
 """
 
 import argparse
@@ -33,13 +34,15 @@ def main() -> None:
     parser.add_argument("--modes", default="ait,dc")
     parser.add_argument("--objects", default="", help="comma-separated (default: the protocol's)")
     parser.add_argument("--vision", action="store_true", help="camera + perception, as the default rig")
+    parser.add_argument("--time-limit-s", type=float, help="per trial (default: the trials service's)")
     parser.add_argument("--out", type=Path, help="default results/compare-PROTOCOL-seedS")
     args = parser.parse_args()
     rig = study_rig()
     if args.vision:
         rig = rig.updated({"objects_from": "vision"}, "--vision")
     config = StudyConfig(args.protocol, 1, tuple(args.modes.split(",")), args.trials, args.seed,
-                         tuple(o for o in args.objects.split(",") if o), rig=dataclasses.replace(rig, seed=args.seed))
+                         tuple(o for o in args.objects.split(",") if o), args.time_limit_s,
+                         rig=dataclasses.replace(rig, seed=args.seed))
     out = args.out or Path("results") / f"compare-{args.protocol}-seed{args.seed}"
     decoder = decoder_file(config.profile, config.seed, out)
     total = config.trials * len(config.modes) * len(config.object_names)
