@@ -1,7 +1,8 @@
 """Processes scheduled as on a real control computer. A control loop asks for SCHED_FIFO where the
-system allows it (root, CAP_SYS_NICE or an ``rtprio`` limit: compose.yaml's ``cap_add`` and
-``ulimits``), else a raised nice, else stays as it was; a background service (vision) lowers its
-nice, so that the user's commands go first on a busy machine. Each logs and reports what it got.
+system allows it (root, CAP_SYS_NICE or an ``rtprio`` limit: compose.yaml's ``cap_add``, and under
+cgroup v1 the real-time time compose.rt.yaml gives), else a raised nice, else stays as it was; a
+background service (vision) lowers its nice, so that the user's commands go first on a busy
+machine. Each logs and reports what it got.
 
 The priority is a thread's: a process asks for it before LCM starts its receive thread, which
 inherits it (the loop waits on that thread for every message; left a normal thread, it waited

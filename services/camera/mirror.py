@@ -90,7 +90,10 @@ class Mirror:
         self._joints = (*self.robot.arm_joints, *(self.robot.joints[name] for name in hand))
         self.bodies: dict[str, _Body] = {}
         self.refused: dict[str, str] = {}
-        self._shapes = {self.robot.body: _visual_shapes(self.client, self.robot.body)}
+        robot_shapes = _visual_shapes(self.client, self.robot.body)
+        self._robot_base = [shape for shape in robot_shapes if shape.link == -1]  # it never moves
+        self._arm = [shape for shape in robot_shapes if shape.link != -1]
+        self._shapes: dict[int, list[_Shape]] = {}  # each object's, by body
         self._poses: dict[str, tuple] = {}
         self._still: set[str] = set()  # objects whose pose is the one they had at the last frame
         self._background: tuple[tuple, _Drawing] | None = None  # (the still objects' poses, the drawing)
@@ -144,13 +147,10 @@ class Mirror:
     def render(self) -> Picture:
         """What the camera sees; where nothing was drawn (the far plane) the depth is 0, as from a
         sensor that gets no return."""
-        arm, base = [], []  # the robot's base never moves: it belongs to the background
-        for shape in self._shapes[self.robot.body]:
-            (base if shape.link == -1 else arm).append(shape)
         still = sorted(self._still)
-        moving = arm + [shape for name, body in self.bodies.items() if name not in self._still
-                        for shape in self._shapes[body.id]]
-        background = base + [shape for name in still for shape in self._shapes[self.bodies[name].id]]
+        moving = self._arm + [shape for name, body in self.bodies.items() if name not in self._still
+                              for shape in self._shapes[body.id]]
+        background = self._robot_base + [shape for name in still for shape in self._shapes[self.bodies[name].id]]
         shows = tuple((name, self._poses[name]) for name in still)
         if self._background is None or self._background[0] != shows:
             self._background = (shows, self._draw(hidden=moving))
