@@ -10,6 +10,10 @@ away; D = (1 - alpha) A + alpha U, with U the pose the user's velocity leads to.
 gain turns D into the blended twist (1 - alpha) k (A - E) + alpha v_u when U = E + v_u / k, which is
 why the look-ahead is the inverse of that gain. Without a goal, a grasp in reach or objects (stale
 or none), alpha is 1: no motion toward a phantom.
+
+c_kin is the one costly part (an IK batch, about 9 ms, for an object new or moved): ``decide`` takes
+it as last checked and ``check_reach`` works out what it could not, once the command's target is out,
+so a check is one command late and never delays a target.
 """
 
 import functools
@@ -72,6 +76,7 @@ class Autonomy:
         self.headed_for: tuple[int, str] | None = None  # (track, grasp) of the last cycle's offer taken
         # (track, grasp) -> (the object as checked, c_kin = 0)
         self._reach: dict[tuple[int, str], tuple[SeenObject, bool]] = {}
+        self._unchecked: tuple[SeenObject, tuple[Grasp, ...], list[Envelope], np.ndarray] | None = None
         self.fixtures = fixtures_below(params.release_area_m)
         self._finger_points: dict[tuple[float, ...], np.ndarray] = {}  # by preshape, grasp frame
 
@@ -148,17 +153,24 @@ class Autonomy:
 
     def _feasible(self, chosen: SeenObject, grasps: tuple[Grasp, ...], envelopes: list[Envelope],
                   q: np.ndarray) -> list[bool]:
-        """c_kin = 0 of each grasp: a pose the arm reaches (all of an object's grasps in one IK batch)
-        with the preshaped fingers clear of the fixtures; worked out again once the object has moved
-        or turned."""
+        """c_kin = 0 of each grasp as last checked (a grasp never checked is not offered yet); an
+        object new, moved or turned is left for ``check_reach``."""
         keys = [(chosen.track_id, g.name) for g in grasps]
-        stale = [k for k in keys if k not in self._reach or self._moved(self._reach[k][0], chosen)]
-        if stale:
-            goals = np.array([_pose(e) for e in envelopes])
-            reached, _ = solve_grasp_poses(self.description, goals, q, *self.joint_range, self.params.ik)
-            for key, ok, goal, grasp in zip(keys, reached, goals, grasps):
-                self._reach[key] = (chosen, bool(ok) and self._clear(grasp, goal))
-        return [self._reach[k][1] for k in keys]
+        if any(k not in self._reach or self._moved(self._reach[k][0], chosen) for k in keys):
+            self._unchecked = (chosen, grasps, envelopes, q.copy())
+        return [k in self._reach and self._reach[k][1] for k in keys]
+
+    def check_reach(self) -> None:
+        """c_kin of the grasps the last decision took unchecked: a pose the arm reaches from where it
+        was (all of an object's grasps in one IK batch) with the preshaped fingers clear of the fixtures."""
+        if self._unchecked is None:
+            return
+        chosen, grasps, envelopes, q = self._unchecked
+        self._unchecked = None
+        goals = np.array([_pose(e) for e in envelopes])
+        reached, _ = solve_grasp_poses(self.description, goals, q, *self.joint_range, self.params.ik)
+        for grasp, ok, goal in zip(grasps, reached, goals):
+            self._reach[(chosen.track_id, grasp.name)] = (chosen, bool(ok) and self._clear(grasp, goal))
 
     def _moved(self, checked: SeenObject, now: SeenObject) -> bool:
         return (np.linalg.norm(checked.position_m - now.position_m) > self.params.replan_m

@@ -36,6 +36,7 @@ class Assist(Service):
         Input("OBJECTS", "on_objects"),
     )
     outputs = ("SERVO_TARGET", "ASSIST_STATUS")
+    realtime_priority = 50  # as the decoder's: the next hop of the user's commands
 
     def start(self, now: int) -> None:
         p = self.params
@@ -83,6 +84,7 @@ class Assist(Service):
         self.ctx.metrics["assisted"] += decision.position_m is not None
         self.ctx.publish("SERVO_TARGET", self._target(msg, decision, now))
         self.ctx.publish("ASSIST_STATUS", _status(msg, decision, now))
+        self.autonomy.check_reach()  # with the target out: the next command is 20-30 ms away
 
     def _fresh_objects(self, now: int) -> list[SeenObject] | None:
         if now - self.objects_us > self.params.objects_timeout_s * 1e6:

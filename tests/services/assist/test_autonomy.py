@@ -38,7 +38,22 @@ def cube(track_id: int, x: float, y: float) -> SeenObject:
 
 
 def decide(assist: Autonomy, position, velocity=(0.0, 0.0, 0.0), grasp=0.0, objects=None, holding=False):
-    return assist.decide(hand_at(position), NEUTRAL, np.array(velocity), grasp, objects, holding, not holding, DT)
+    """One cycle as the service runs it: the decision, then the reach checks it left."""
+    decision = assist.decide(hand_at(position), NEUTRAL, np.array(velocity), grasp, objects, holding, not holding, DT)
+    assist.check_reach()
+    return decision
+
+
+def cycle(assist: Autonomy, pose: np.ndarray, objects):
+    decision = assist.decide(pose, NEUTRAL, np.zeros(3), 0.0, objects, False, True, DT)
+    assist.check_reach()
+    return decision
+
+
+def settled(assist: Autonomy, pose: np.ndarray, objects):
+    """The decision once the reach of what it sees is checked: the second cycle's."""
+    cycle(assist, pose, objects)
+    return cycle(assist, pose, objects)
 
 
 def test_without_objects_there_is_no_assistance():
@@ -51,7 +66,7 @@ def test_without_objects_there_is_no_assistance():
 def test_above_a_cube_the_top_grasp_is_offered_and_alpha_follows_the_progress():
     assist = autonomy(arbitration_slope=10.0, alpha_min=0.2)
     top = 0.0375 + 0.03  # the top grasp: 3 cm above the centre
-    decision = decide(assist, (0.6, 0.0, top + 0.075), objects=[cube(7, 0.6, 0.0)])  # halfway down its envelope
+    decision = settled(assist, hand_at((0.6, 0.0, top + 0.075)), [cube(7, 0.6, 0.0)])  # halfway down its envelope
     assert decision.chosen_track_id == 7 and decision.chosen_grasp.startswith("top")
     assert decision.in_envelope and decision.progress == pytest.approx(0.5)
     assert decision.alpha == pytest.approx(1.0 / (1.0 + np.exp(-5.0 + np.log(4.0))))
@@ -76,7 +91,7 @@ def test_a_hand_beyond_the_cube_is_led_to_the_far_side_grasp_not_through_the_cub
 
 
 def test_an_unreachable_cube_is_not_assisted_to():
-    decision = decide(autonomy(), (1.6, 0.0, 0.1125), objects=[cube(1, 1.6, 0.0)])  # 1.6 m away: beyond the WAM
+    decision = settled(autonomy(), hand_at((1.6, 0.0, 0.1125)), [cube(1, 1.6, 0.0)])  # 1.6 m away: beyond the WAM
     assert decision.position_m is None and decision.chosen_track_id == 1
 
 
@@ -136,7 +151,7 @@ def test_the_grasp_headed_for_is_kept_while_on_offer_though_the_wrist_turns_towa
     assist = autonomy()
 
     def chosen(yaw_rad: float, a: Autonomy = assist) -> str:
-        return a.decide(turned(near_top, yaw_rad), NEUTRAL, np.zeros(3), 0.0, objects, False, True, DT).chosen_grasp
+        return settled(a, turned(near_top, yaw_rad), objects).chosen_grasp
 
     first = chosen(0.0)
     assert {chosen(yaw) for yaw in np.linspace(0.0, np.pi / 2, 10)} == {first}
@@ -155,7 +170,7 @@ def test_a_grasp_whose_preshaped_fingers_would_meet_the_platform_is_not_offered(
     pose[:3, :3] = quaternions.to_matrix(toward_platform.orientation)
 
     def chosen(**params) -> str:
-        return autonomy(**params).decide(pose, NEUTRAL, np.zeros(3), 0.0, [small], False, True, DT).chosen_grasp
+        return settled(autonomy(**params), pose, [small]).chosen_grasp
 
     assert chosen() == "top_90", "with nothing to clear, the grasp the wrist is turned for"
     assert chosen(release_area_m=area) in ("top_0", "top_180")
@@ -172,7 +187,7 @@ def test_an_object_reported_turned_has_its_grasps_checked_again():
     pose[:3, :3] = quaternions.to_matrix([0.0, 1.0, 0.0, 0.0])
 
     def chosen(assist: Autonomy, obj: SeenObject) -> str:
-        return assist.decide(pose, NEUTRAL, np.zeros(3), 0.0, [obj], False, True, DT).chosen_grasp
+        return settled(assist, pose, [obj]).chosen_grasp
 
     assist = autonomy(release_area_m=area)
     assert chosen(assist, small) == "top_180"
@@ -181,3 +196,16 @@ def test_an_object_reported_turned_has_its_grasps_checked_again():
     stale = autonomy(release_area_m=area, replan_rad=10.0)
     chosen(stale, small)
     assert chosen(stale, replace(small, orientation_xyzw=quarter_turn)) == "top_180", "the check this test is for"
+
+
+def test_reach_is_checked_after_the_decision_so_a_new_object_is_offered_from_the_next_cycle():
+    """The IK batch would delay the command's target by about 9 ms; checked after it, a new object
+    waits one cycle for its grasps, and a moved one keeps its last check until then."""
+    assist = autonomy()
+    pose = hand_at((0.6, 0.0, 0.0375 + 0.03 + 0.075))
+    assert assist.decide(pose, NEUTRAL, np.zeros(3), 0.0, [cube(7, 0.6, 0.0)], False, True, DT).position_m is None
+    assist.check_reach()
+    assert cycle(assist, pose, [cube(7, 0.6, 0.0)]).chosen_grasp.startswith("top")
+    far = [cube(7, 1.6, 0.0)]  # moved beyond the WAM's reach
+    assert cycle(assist, hand_at((1.6, 0.0, 0.1125)), far).chosen_grasp.startswith("top"), "the last check"
+    assert cycle(assist, hand_at((1.6, 0.0, 0.1125)), far).position_m is None
