@@ -33,11 +33,12 @@ x-service: &service
   volumes:
     - ./config:/rig/config:ro
 
-# the 500 Hz loops (the hardware's and the servo's) ask for SCHED_FIFO; each falls back to nice, and
-# says so in its log and heartbeat, without it. Root in the container with CAP_SYS_NICE needs no
+# the 500 Hz loops (the hardware's and the servo's) and the user's commands' hops (decoder, assist)
+# ask for SCHED_FIFO; each falls back to nice, and says so in its log and heartbeat, without it. Root in the container with CAP_SYS_NICE needs no
 # rtprio limit (and raising one needs CAP_SYS_RESOURCE, which some hosts' root lacks). A kernel with
-# cgroup v1 real-time group scheduling also needs real-time time for the two containers: dockerd
-# --cpu-rt-runtime=950000 and compose.rt.yaml (scripts/containers does both)
+# cgroup v1 real-time group scheduling also needs real-time time for the containers: dockerd
+# --cpu-rt-runtime=950000 and compose.rt.yaml (scripts/containers does both; it has room for the two
+# loops only, and the decoder and the assist fall back to nice -10 there)
 x-realtime: &realtime
   cap_add: [SYS_NICE]
 
@@ -75,7 +76,7 @@ services:
       retries: 3
 
   assist:
-    <<: *service
+    <<: [*service, *realtime]
     # USER_COMMAND to SERVO_TARGET, once per command, with autonomy infused teleoperation
     # (the rig config's assist.mode: ait; dc for direct control, the user's velocities as they are)
     command: ["ait", "run", "assist"]
@@ -120,7 +121,7 @@ services:
       retries: 3
 
   decoder:
-    <<: *service
+    <<: [*service, *realtime]
     # NEURAL_BINS to USER_COMMAND. It refuses to start without its decoder file, which calibration
     # writes (the rig config's decoder.decoder_path): `python scripts/make_decoder.py
     # decoders/subject_1.npz` (/rig/decoders in the container, ./decoders under `ait rig up`)

@@ -95,7 +95,8 @@ class Service:
     inputs: ClassVar[tuple[Input, ...]] = ()
     outputs: ClassVar[tuple[str, ...]] = ()
     periodic: ClassVar[tuple[Periodic, ...]] = ()
-    # in real time, the SCHED_FIFO priority (1..99) its process asks for: a control loop's; 0: none
+    # in real time, the SCHED_FIFO priority (1..99) its process asks for: the arm's loops' and the
+    # user's commands' (as BRAND runs its nodes); 0: none
     realtime_priority: ClassVar[int] = 0
     # in real time, runs below every other service whenever both are ready (vision: its frames may
     # wait a few milliseconds, the user's commands and the arm's control may not)

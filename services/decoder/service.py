@@ -45,6 +45,7 @@ class Decoder(Service):
     Params = DecoderParams
     inputs = (Input("NEURAL_BINS", "on_bins"),)
     outputs = ("USER_COMMAND",)
+    realtime_priority = 50  # the user's commands: below the arm's loops and the logger, above vision
 
     def start(self, now: int) -> None:
         p = self.params
