@@ -10,12 +10,12 @@ import logging
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from io import BytesIO
 
 import numpy as np
 
 from ait import msgs
 from ait.contract import channel as contract_channel
+from ait.runtime.codecs import codec
 from ait.runtime.service import Input, Service
 from ait.runtime.stats import HandlerStats, RejectCounts, TaskStats, ThrottledLog
 from ait.validation import InvalidMessage, validate
@@ -179,7 +179,7 @@ class ServiceHost:
     # --- internals ------------------------------------------------------------------------------
 
     def _send(self, channel: str, msg) -> None:
-        self._publish_bytes(channel, msg.encode())
+        self._publish_bytes(channel, codec(type(msg)).encode(msg))
         self.published += 1
 
     def _task_runner(self, method: Callable, stats: TaskStats) -> Callable[[int, float, float], None]:
@@ -211,20 +211,8 @@ class ServiceHost:
 
 
 def _decode_whole(msg_type: type, data: bytes):
-    """The message ``data`` encodes, or None unless it decodes and is exactly as long as its encoding.
-
-    The generated decoders read a string or byte array cut short without complaint, and ignore
-    trailing bytes: decoding with one byte more than the payload tells both apart from a whole
-    message, which ends exactly at that byte, at the cost of one copy (re-encoding to compare costs
-    as much as the decoding did).
-    """
-    buf = BytesIO(data + b"\0")
-    buf.seek(8)  # the fingerprint, already checked
-    try:
-        msg = msg_type._decode_one(buf)
-    except Exception:
-        return None
-    return msg if buf.tell() == len(data) else None
+    """The message ``data`` encodes, or None unless it is one whole message of ``msg_type``."""
+    return codec(msg_type).decode(data)
 
 
 def _queue_length(item: Input) -> int:
