@@ -72,7 +72,8 @@ class _Body:
 @dataclass(frozen=True)
 class _Drawing:
     buffer: np.ndarray  # (height, width) OpenGL depth buffer: 1.0 at the far plane
-    rgba: np.ndarray  # (height, width, 4) uint8
+    depth_m: np.ndarray  # (height, width), as a Picture has it
+    rgba: np.ndarray  # (height, width) uint32: a pixel's four bytes in one, to composite them at once
 
 
 class Mirror:
@@ -157,11 +158,7 @@ class Mirror:
         front = self._draw(hidden=background)
         behind = self._background[1]
         nearer = front.buffer < behind.buffer
-        buffer = np.where(nearer, front.buffer, behind.buffer)
-        rgb = np.where(nearer[..., None], front.rgba[:, :, :3], behind.rgba[:, :, :3])
-        in_view = buffer < 1.0  # the far plane, where the buffer was cleared: nothing there
-        depth_m = np.where(in_view, depth_from_buffer(buffer, self.near_m, self.far_m), 0.0)
-        return Picture(depth_m, rgb)
+        return Picture(np.where(nearer, front.depth_m, behind.depth_m), _rgb(np.where(nearer, front.rgba, behind.rgba)))
 
     def _draw(self, hidden: Sequence["_Shape"] = ()) -> _Drawing:
         """The scene drawn without the ``hidden`` shapes (made transparent for the drawing: the tiny
@@ -174,8 +171,21 @@ class Mirror:
             flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
         for shape in hidden:
             shape.recolour(self.client, shape.rgba)
-        return _Drawing(np.reshape(buffer, (k.height, k.width)),
-                        np.reshape(np.asarray(rgba, np.uint8), (k.height, k.width, 4)))
+        buffer = np.reshape(buffer, (k.height, k.width))
+        in_view = buffer < 1.0  # the far plane, where the buffer was cleared: nothing there
+        depth_m = np.where(in_view, depth_from_buffer(buffer, self.near_m, self.far_m), 0.0)
+        pixels = np.asarray(rgba, np.uint8).reshape(-1).view(np.uint32)  # each pixel's R, G, B, A in one
+        return _Drawing(buffer, depth_m, pixels.reshape(k.height, k.width))
+
+
+def _rgb(rgba: np.ndarray) -> np.ndarray:
+    """The (height, width, 3) uint8 colours of uint32 RGBA pixels, copied channel by channel: numpy
+    copies the first three bytes of every four several times slower in one go."""
+    channels = rgba[..., None].view(np.uint8)
+    rgb = np.empty((*rgba.shape, 3), np.uint8)
+    for channel in range(3):
+        rgb[..., channel] = channels[..., channel]
+    return rgb
 
 
 class _Shape(NamedTuple):

@@ -36,16 +36,16 @@ class DepthNoise:
 def noisy_depth(depth_m: np.ndarray, noise: DepthNoise, rng: np.random.Generator) -> np.ndarray:
     """What the sensor reports for a perfect depth image; 0 where it reports nothing."""
     # in place, in the order of depth + normal * sigma * depth ** 2: the same values, fewer arrays
-    depth = rng.normal(size=depth_m.shape)
+    depth = rng.standard_normal(size=depth_m.shape)  # normal()'s draws, without its scaling (by 1, around 0)
     depth *= noise.sigma_per_m2
     depth *= np.square(depth_m)
     depth += depth_m
-    valid = (depth_m >= noise.min_range_m) & (depth_m <= noise.max_range_m)
-    valid &= ~_edges(depth_m, noise.edge_jump_m)
-    valid &= rng.random(depth_m.shape) >= noise.dropout
+    lost = (depth_m < noise.min_range_m) | (depth_m > noise.max_range_m)
+    lost |= _edges(depth_m, noise.edge_jump_m)
+    lost |= rng.random(depth_m.shape) < noise.dropout
     np.maximum(depth, noise.min_range_m, out=depth)
     depth = noise.quantised(depth)
-    depth[~valid] = 0.0
+    depth[lost] = 0.0
     return depth
 
 

@@ -7,6 +7,7 @@ CAMERA_RGBD replaces it on the real rig. Until the arm and the scene have been r
 nothing to render: the metric ``waiting_for_scene`` says so.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -135,7 +136,7 @@ def frame_message(now: int, intrinsics: Intrinsics, camera2world: np.ndarray, de
     frame.width, frame.height = intrinsics.width, intrinsics.height
     frame.fx, frame.fy, frame.cx, frame.cy = intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy
     frame.position = camera2world[:3, 3].tolist()
-    frame.orientation = Rotation.from_matrix(camera2world[:3, :3]).as_quat().tolist()  # (x, y, z, w)
+    frame.orientation = list(_orientation(tuple(camera2world[:3, :3].flat)))
     frame.depth_scale = DEPTH_SCALE_M
     frame.depth_encoding = DEPTH_ENCODINGS[params.depth_encoding]
     units = np.clip(np.round(depth_m / DEPTH_SCALE_M), 0, MAX_DEPTH_UNITS).astype("<u2")
@@ -145,3 +146,9 @@ def frame_message(now: int, intrinsics: Intrinsics, camera2world: np.ndarray, de
     frame.color = encode_color(rgb, frame.color_encoding, params.jpeg_quality)
     frame.color_size = len(frame.color)
     return frame
+
+
+@functools.lru_cache(maxsize=1)  # a camera keeps its pose, and scipy takes 0.1 ms or more a frame
+def _orientation(rotation: tuple[float, ...]) -> tuple[float, ...]:
+    """The unit quaternion (x, y, z, w) of a row-major 3x3 rotation matrix."""
+    return tuple(Rotation.from_matrix(np.reshape(rotation, (3, 3))).as_quat().tolist())

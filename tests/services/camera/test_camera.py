@@ -5,8 +5,10 @@ import logging
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from ait.model_library import IDENTITY, Placement
+from ait.pinhole import Intrinsics
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
 from ait.runtime import ParamError
@@ -14,7 +16,8 @@ from ait.runtime.host import ServiceHost
 from ait.validation import validate
 from services.camera import Camera
 from services.camera.noise import DepthNoise
-from services.camera.service import CameraParams
+from services.camera.optics import camera2world_from_look_at
+from services.camera.service import CameraParams, frame_message
 from services.emulator.service import EmulatorParams
 from tests.services.camera.conftest import CameraRig, sim_truth, wam_state
 
@@ -172,6 +175,17 @@ def test_an_unknown_object_type_is_logged_once_counted_and_the_rest_is_shown(cam
 def test_parameters_the_camera_cannot_work_with_are_refused(values, reason):
     with pytest.raises(ParamError, match=reason):
         CameraParams(**values)
+
+
+def test_a_frame_carries_the_pose_of_the_camera_that_took_it():
+    intrinsics = Intrinsics.from_fov(32, 24, 0.75)
+    depth_m, rgb = np.ones((24, 32)), np.zeros((24, 32, 3), np.uint8)
+    for position, target in (((-0.25, -0.25, 1.2), (0.5, -0.3, 0.0)), ((0.0, 1.0, 1.5), (0.5, 0.0, 0.0)),
+                             ((-0.25, -0.25, 1.2), (0.5, -0.3, 0.0))):
+        camera2world = camera2world_from_look_at(np.array(position), np.array(target))
+        frame = frame_message(0, intrinsics, camera2world, depth_m, rgb)
+        assert frame.position == list(position)
+        assert frame.orientation == Rotation.from_matrix(camera2world[:3, :3]).as_quat().tolist()
 
 
 def test_in_real_time_the_heartbeat_carries_the_time_each_stage_of_a_frame_took():

@@ -11,7 +11,7 @@ from ait.model_library import IDENTITY
 from ait.model_library.pybullet_builder import object_pose
 from ait.pinhole import Intrinsics
 from ait.robot.links import ARM_JOINTS, INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
-from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
+from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose, _rgb
 from services.camera.optics import (
     camera2world_from_look_at,
     depth_from_buffer,
@@ -121,3 +121,10 @@ def test_the_picture_drawn_over_a_background_of_what_stands_still_is_the_one_dra
         assert np.array_equal(picture.depth_m, depth), f"frame {step}"
         assert np.array_equal(picture.rgb, rgb), f"frame {step}"
     assert (picture.depth_m > 0).any() and (depth == 0).any()
+
+
+def test_the_colours_of_packed_pixels_are_their_first_three_bytes():
+    rgba = np.random.default_rng(0).integers(0, 256, (24, 32, 4), dtype=np.uint8)
+    rgb = _rgb(rgba.reshape(-1).view(np.uint32).reshape(24, 32))
+    assert rgb.flags.c_contiguous
+    assert np.array_equal(rgb, rgba[..., :3])
