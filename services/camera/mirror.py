@@ -7,11 +7,12 @@ arrays and tuples, so it can be driven and tested without the bus. An object wit
 (a door) shows its links at zero angles: SIM_TRUTH carries only the object frame.
 
 Rendering costs in proportion to what covers the picture, and most of it stands still (the table
-takes a third of a frame, the robot's base another): the base and the objects whose pose did not
-change since the last frame are drawn once into a background, kept while they stay where they are,
-and each frame draws only the arm and what moves, over it, pixel by pixel by depth. With no shadows
-a surface's shade depends on nothing else in the scene, so the picture is the one drawing
-everything at once would give.
+takes a third of a frame, the robot's base another): the base and the objects that did not move
+since the last frame are drawn once into a background, kept while they stay where they are, and
+each frame draws only the arm and what moves, over it, pixel by pixel by depth. With no shadows a
+surface's shade depends on nothing else in the scene, so the picture is the one drawing everything
+at once would give. An object at rest still creeps by nanometres in the emulator's physics: one
+that moved by less than ``STILL_TOLERANCE`` (10 um) is shown where it was drawn.
 """
 
 from collections.abc import Iterable, Sequence
@@ -27,6 +28,12 @@ from ait.pinhole import Intrinsics
 from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
 from ait.robot.pybullet_robot import load_robot
 from services.camera.optics import depth_from_buffer, opengl_projection_matrix, opengl_view_matrix
+
+# m, and per quaternion component (2e-5 rad): an object that has moved less since it was drawn is
+# still, and shown where it was. Objects at rest on the table creep by nanometres for as long as the
+# emulator runs; 10 um is under a hundredth of a pixel (2 mm at the table at 640x480) and of a depth
+# unit (1 mm).
+STILL_TOLERANCE = 1e-5
 
 
 class ObjectPose(NamedTuple):
@@ -95,8 +102,8 @@ class Mirror:
         self._robot_base = [shape for shape in robot_shapes if shape.link == -1]  # it never moves
         self._arm = [shape for shape in robot_shapes if shape.link != -1]
         self._shapes: dict[int, list[_Shape]] = {}  # each object's, by body
-        self._poses: dict[str, tuple] = {}
-        self._still: set[str] = set()  # objects whose pose is the one they had at the last frame
+        self._poses: dict[str, tuple] = {}  # where each object is drawn
+        self._still: set[str] = set()  # objects still within STILL_TOLERANCE of it
         self._background: tuple[tuple, _Drawing] | None = None  # (the still objects' poses, the drawing)
 
     def close(self) -> None:
@@ -123,10 +130,10 @@ class Mirror:
         for obj in reported.values():
             pose = (tuple(obj.position_m), tuple(obj.orientation))
             if obj.name in self.bodies:
-                if pose == self._poses[obj.name]:
+                if _near(pose, self._poses[obj.name]):
                     self._still.add(obj.name)
-                else:
-                    builder.place(self.client, self.bodies[obj.name].id, obj.position_m, obj.orientation)
+                    continue  # it stays where it was drawn
+                builder.place(self.client, self.bodies[obj.name].id, obj.position_m, obj.orientation)
             elif obj.name not in self.refused and (refusal := self._build(obj)):
                 refusals.append(refusal)
             if obj.name in self.bodies:
@@ -186,6 +193,11 @@ def _rgb(rgba: np.ndarray) -> np.ndarray:
     for channel in range(3):
         rgb[..., channel] = channels[..., channel]
     return rgb
+
+
+def _near(pose: tuple, drawn: tuple) -> bool:
+    """Whether an object is within ``STILL_TOLERANCE`` of the pose it is drawn at."""
+    return all(abs(a - b) <= STILL_TOLERANCE for part, drawn_part in zip(pose, drawn) for a, b in zip(part, drawn_part))
 
 
 class _Shape(NamedTuple):

@@ -11,7 +11,7 @@ from ait.model_library import IDENTITY
 from ait.model_library.pybullet_builder import object_pose
 from ait.pinhole import Intrinsics
 from ait.robot.links import ARM_JOINTS, INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
-from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose, _rgb
+from services.camera.mirror import OPEN_HAND, STILL_TOLERANCE, HandAngles, Mirror, ObjectPose, _rgb
 from services.camera.optics import (
     camera2world_from_look_at,
     depth_from_buffer,
@@ -128,3 +128,15 @@ def test_the_colours_of_packed_pixels_are_their_first_three_bytes():
     rgb = _rgb(rgba.reshape(-1).view(np.uint32).reshape(24, 32))
     assert rgb.flags.c_contiguous
     assert np.array_equal(rgb, rgba[..., :3])
+
+
+def test_an_object_that_creeps_by_less_than_the_tolerance_stays_where_it_was_drawn(mirror):
+    creeping = [CUBE._replace(position_m=(0.5, 0.1 + 0.4 * STILL_TOLERANCE * k, 0.025)) for k in range(4)]
+    mirror.pose_objects([TABLE, creeping[0]])
+    for cube in creeping[1:3]:  # 0.4 and 0.8 of the tolerance from where it was drawn
+        mirror.pose_objects([TABLE, cube])
+        assert mirror._still == {"table", "cube"}
+        assert object_pose(mirror.client, mirror.bodies["cube"].id)[0] == pytest.approx(CUBE.position_m, abs=1e-7)
+    mirror.pose_objects([TABLE, creeping[3]])  # 1.2 of it: moved
+    assert mirror._still == {"table"}
+    assert object_pose(mirror.client, mirror.bodies["cube"].id)[0] == pytest.approx(creeping[3].position_m, abs=1e-7)
