@@ -6,7 +6,9 @@ motors shorted, which damps motion rather than holding it, so an arm without a c
 slowly instead of falling. A reset clears a fault; the next command activates the motors again.
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,18 +31,20 @@ class SafetyLimits:
     damping_nm_s: np.ndarray  # (7,) shorted-motor damping, tau = -damping * qd
 
 
-@dataclass(frozen=True)
-class MotorOutput:
+class MotorOutput(NamedTuple):  # a tuple: one is made every 500 Hz step
     """The motors' torques (N m, J1..J7). Shorted, they only oppose motion: the physics applies
     them as a brake of that strength, since an explicit damping torque on a light joint (the
     wrist) would overshoot and go unstable at the physics step."""
 
-    torque_nm: np.ndarray
+    torque_nm: list[float]
     shorted: bool
 
 
 class Safety:
-    """Decides, every physics step, whether the motors follow the command or are shorted."""
+    """Decides, every physics step, whether the motors follow the command or are shorted.
+
+    It works on plain floats: on seven numbers, each numpy call costs more than the arithmetic, and
+    comparisons, clipping and products come out the same."""
 
     def __init__(self, limits: SafetyLimits):
         self.limits = limits
@@ -48,12 +52,13 @@ class Safety:
         self.reason = ""
         self._last_command_us: int | None = None
         # worked out once: these run at 500 Hz
-        self._fault_torque_nm = limits.torque_fault_factor * limits.torque_nm
-        self._low_torque_nm = -limits.torque_nm
-        self._minus_damping = -limits.damping_nm_s
+        self._velocity_rad_s = limits.velocity_rad_s.tolist()
+        self._fault_torque_nm = (limits.torque_fault_factor * limits.torque_nm).tolist()
+        self._low_torque_nm, self._high_torque_nm = (-limits.torque_nm).tolist(), limits.torque_nm.tolist()
+        self._minus_damping = (-limits.damping_nm_s).tolist()
         self._watchdog_us = limits.watchdog_s * 1e6
 
-    def on_command(self, now: int, torque: np.ndarray, reset: bool) -> None:
+    def on_command(self, now: int, torque: Sequence[float], reset: bool) -> None:
         """A command arrived: a reset clears a fault; otherwise it activates an idle arm, or faults
         it when it asks for far more torque than the motors have."""
         self._last_command_us = now
@@ -62,29 +67,28 @@ class Safety:
             return
         if self.state in FAULTS:
             return
-        excess = np.abs(torque) > self._fault_torque_nm
-        if excess.any():
-            return self._fault(FAULT_TORQUE, f"J{int(np.argmax(excess)) + 1} commanded "
-                                             f"{torque[np.argmax(excess)]:.1f} N m")
+        for joint, (tau, most) in enumerate(zip(torque, self._fault_torque_nm)):
+            if abs(tau) > most:
+                return self._fault(FAULT_TORQUE, f"J{joint + 1} commanded {tau:.1f} N m")
         self.state = ACTIVE
 
-    def check(self, now: int, velocity: np.ndarray) -> None:
+    def check(self, now: int, velocity: Sequence[float]) -> None:
         """Called every physics step with the measured joint velocities."""
         if self.state == ACTIVE and (now - self._last_command_us) > self._watchdog_us:
             self._fault(FAULT_TIMEOUT, f"no WAM_COMMAND for {(now - self._last_command_us) / 1e3:.0f} ms")
-        over = np.abs(velocity) > self.limits.velocity_rad_s
-        if over.any() and self.state not in FAULTS:
-            joint = int(np.argmax(over))
-            self._fault(FAULT_VELOCITY, f"J{joint + 1} at {velocity[joint]:.2f} rad/s "
-                                        f"(limit {self.limits.velocity_rad_s[joint]:.2f})")
+        if self.state in FAULTS:
+            return
+        for joint, (speed, limit) in enumerate(zip(velocity, self._velocity_rad_s)):
+            if abs(speed) > limit:
+                return self._fault(FAULT_VELOCITY, f"J{joint + 1} at {speed:.2f} rad/s (limit {limit:.2f})")
 
-    def motor_output(self, commanded: np.ndarray, velocity: np.ndarray) -> "MotorOutput":
+    def motor_output(self, commanded: Sequence[float], velocity: Sequence[float]) -> MotorOutput:
         """What the motors apply: the clipped command when active, shorted-motor damping otherwise
         (back-EMF, which no current limit bounds)."""
-        if self.state == ACTIVE:  # np.clip's result, without its overhead
-            return MotorOutput(np.minimum(np.maximum(commanded, self._low_torque_nm), self.limits.torque_nm),
-                               shorted=False)
-        return MotorOutput(self._minus_damping * velocity, shorted=True)
+        if self.state == ACTIVE:
+            return MotorOutput([min(max(tau, low), high) for tau, low, high
+                                in zip(commanded, self._low_torque_nm, self._high_torque_nm)], shorted=False)
+        return MotorOutput([damping * speed for damping, speed in zip(self._minus_damping, velocity)], shorted=True)
 
     def _fault(self, state: int, reason: str) -> None:
         self.state, self.reason = state, reason

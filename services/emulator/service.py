@@ -7,6 +7,7 @@ shorted and damp the motion). The simulation-only channels let the experimenter 
 (SIM_CONTROL, answered on SIM_EVENT) and see the truth (SIM_TRUTH).
 """
 
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +22,7 @@ OP_RESET, OP_SPAWN, OP_REMOVE, OP_PLACE = (msgs.sim_control_t.OP_RESET, msgs.sim
                                            msgs.sim_control_t.OP_REMOVE, msgs.sim_control_t.OP_PLACE)
 
 
+NOISE_ROWS_PER_DRAW = 500  # the F/T noise of a second of steps
 MAX_CATCH_UP_PERIODS = 5  # beyond a 10 ms stall the arm's time slows down rather than leap
 
 
@@ -72,7 +74,7 @@ class Emulator(Service):
             torque_fault_factor=p.torque_fault_factor, watchdog_s=p.watchdog_s,
             damping_nm_s=p.shorted_damping_factor * limits.torque_nm / limits.velocity_rad_s))
         self.hand = BarrettHand(hand_params(self.world.description.hand))
-        self.commanded, self.commanded_utime = np.zeros(7), 0
+        self.commanded, self.commanded_utime = (0.0,) * 7, 0
         self.last_state_utime = self.last_state_before_reset = 0
         self.period_us = round(1e6 / self.periodic[0].hz)
         self.simulated_to_us = now  # the time the physics has been simulated to
@@ -80,6 +82,7 @@ class Emulator(Service):
         self.world.reset(p.scene, p.start_pose)
         # the 500 Hz messages, filled anew every step (publish encodes them at once)
         self._state_msg, self._ft_msg = msgs.wam_state_t(), msgs.wam_ft_t()
+        self._ft_noise = self._noise_rows()
 
     def stop(self, now: int) -> None:
         self.world.close()
@@ -92,10 +95,9 @@ class Emulator(Service):
             # idle arm) to the arm where it is now, its torques flung it into an over-speed fault
             self.ctx.metrics["stale_commands"] += 1
             return
-        torque = np.asarray(msg.torque)
-        self.safety.on_command(now, torque, msg.reset_fault)
+        self.safety.on_command(now, msg.torque, msg.reset_fault)
         if not msg.reset_fault:
-            self.commanded, self.commanded_utime = torque, msg.utime
+            self.commanded, self.commanded_utime = msg.torque, msg.utime
 
     def on_hand_command(self, msg: msgs.hand_command_t, now: int) -> None:
         self.hand.command(msg.mode, msg.value, msg.max_effort)
@@ -159,7 +161,7 @@ class Emulator(Service):
             self.world.reset(msg.scene or self.params.scene, self.params.start_pose)
             self.safety = Safety(self.safety.limits)
             self.hand = BarrettHand(self.hand.params)
-            self.commanded, self.commanded_utime = np.zeros(7), 0
+            self.commanded, self.commanded_utime = (0.0,) * 7, 0
             self.last_state_before_reset = self.last_state_utime
         elif msg.op == OP_SPAWN:
             self.world.spawn(msg.name, msg.type, *pose)
@@ -170,19 +172,25 @@ class Emulator(Service):
 
     # --- messages -------------------------------------------------------------------------------------
 
-    def _wam_state(self, now: int, q: np.ndarray, qd: np.ndarray, applied: np.ndarray,
+    def _wam_state(self, now: int, q: Sequence[float], qd: Sequence[float], applied: Sequence[float],
                    command_utime: int) -> msgs.wam_state_t:
         state = self._state_msg
         state.utime, state.command_utime = now, command_utime
-        state.position, state.velocity, state.torque = q.tolist(), qd.tolist(), applied.tolist()
+        state.position, state.velocity, state.torque = q, qd, applied
         state.safety, state.safety_reason = self.safety.state, self.safety.reason
         return state
 
     def _wam_ft(self, now: int) -> msgs.wam_ft_t:
         force, torque = self.world.wrist_wrench()
-        noise = (self.ctx.rng.normal(size=6) * self.params.ft_noise_n).tolist()
+        noise = next(self._ft_noise)
         ft = self._ft_msg
         ft.utime = now
         ft.force = [f + n for f, n in zip(force, noise[:3])]
         ft.torque = [t + 0.01 * n for t, n in zip(torque, noise[3:])]
         return ft
+
+    def _noise_rows(self) -> Iterator[list[float]]:
+        """The F/T noise, six numbers a step, drawn a second at a time: the same stream as six drawn
+        every step (the emulator draws nothing else), for a fraction of the cost."""
+        while True:
+            yield from (self.ctx.rng.normal(size=(NOISE_ROWS_PER_DRAW, 6)) * self.params.ft_noise_n).tolist()

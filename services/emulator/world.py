@@ -8,6 +8,7 @@ that is refused (unknown type, name taken, a pose below the table or inside anot
 
 import os
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pybullet
@@ -54,10 +55,9 @@ class BodyTruth:
     touching_table: bool
 
 
-@dataclass(frozen=True)
-class _JointReading:
-    q: np.ndarray  # (7,) J1..J7
-    qd: np.ndarray
+class _JointReading(NamedTuple):
+    q: tuple[float, ...]  # J1..J7
+    qd: tuple[float, ...]
     hand: tuple  # getJointStates of the hand joints, spread F1, inner F1..F3, outer F1..F3
     ft: tuple  # getJointState of the F/T sensor's joint
 
@@ -139,7 +139,7 @@ class World:
         # an active arm switches its velocity motors off once; torques last one physics step.
         if motors.shorted:
             pybullet.setJointMotorControlArray(body, joints, pybullet.VELOCITY_CONTROL, targetVelocities=self._zeros,
-                                               forces=np.abs(motors.torque_nm).tolist(), physicsClientId=client)
+                                               forces=[abs(tau) for tau in motors.torque_nm], physicsClientId=client)
             self._arm_velocity_motors_off = False
         else:
             if not self._arm_velocity_motors_off:
@@ -148,15 +148,15 @@ class World:
                                                    physicsClientId=client)
                 self._arm_velocity_motors_off = True
             pybullet.setJointMotorControlArray(body, joints, pybullet.TORQUE_CONTROL,
-                                               forces=motors.torque_nm.tolist(), physicsClientId=client)
+                                               forces=motors.torque_nm, physicsClientId=client)
         self._drive_hand(hand, self._joint_reading().hand)
         for _ in range(self.substeps):
             pybullet.stepSimulation(physicsClientId=client)
         self._changed()
 
-    def arm_state(self) -> tuple[np.ndarray, np.ndarray]:
-        """Joint positions (7,) rad and velocities (7,) rad/s of J1..J7, read-only: the same arrays
-        until the physics changes."""
+    def arm_state(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """Joint positions (rad) and velocities (rad/s) of J1..J7, as tuples: the same ones until the
+        physics changes."""
         reading = self._joint_reading()
         return reading.q, reading.qd
 
@@ -295,9 +295,7 @@ class World:
         """The joints as the physics has them, read once after each step or change."""
         if self._joints is None:
             states = pybullet.getJointStates(self.robot.body, self._read_joints, physicsClientId=self.client)
-            arm = states[:7]
-            q, qd = np.array([s[0] for s in arm]), np.array([s[1] for s in arm])
-            q.flags.writeable = qd.flags.writeable = False
+            q, qd = zip(*(state[:2] for state in states[:7]))
             self._joints = _JointReading(q, qd, states[7:14], states[14])
         return self._joints
 

@@ -47,12 +47,12 @@ def test_the_joint_reading_is_the_physics_as_it_is_after_a_step_or_a_reset():
     world = World(control_hz=500.0, substeps=1)
     try:
         world.reset("empty", "home")
-        home = world.arm_state()[0].copy()
+        home = world.arm_state()[0]
         world.reset("empty", "neutral")
         q, qd = world.arm_state()
         np.testing.assert_array_equal(q, DESCRIPTION.arm.poses_rad["neutral"])
         assert not np.array_equal(q, home)
-        assert not q.flags.writeable, "shared until the physics changes: read-only"
+        assert isinstance(q, tuple), "shared until the physics changes: immutable"
         hand = BarrettHand()
         hand.command([MODE_VELOCITY] * 4, [1.0, 1.0, 1.0, 0.5], [1.0] * 4)  # close the fingers, spread
         for _ in range(50):
