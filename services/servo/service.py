@@ -1,12 +1,18 @@
 """The servo: SERVO_TARGET to WAM torques at 500 Hz (one WAM_COMMAND per WAM_STATE) and to
 BarrettHand commands at 50 Hz.
 
+A target that arrives between two states does the last step again from where it started, and sends
+its torques at once: the arm applies the newest command at its next step, so the user's command
+moves the arm up to a period (2 ms) sooner than at the next state's step.
+
 Every step: the goal pose moves by the target's modes; the twist from the reference pose to it is
 cut at the workspace box and turned into joint velocities by damped least squares, with the
 nullspace objectives and the compliant yield added; the joint limits shape the result, which is
 integrated into the joint reference; a joint-velocity PI loop with gravity compensation makes the
 arm follow, and stalled joints let go. The algorithms live in their own modules; this one wires them.
 """
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -65,8 +71,10 @@ class Servo(Service):
         self.sensor_force = np.zeros(3)
         self.payload = Payload(p.grip_contact_n, p.grip_fingers, p.max_payload_kg)
         self.arm_flange_rotation: np.ndarray | None = None  # of the measured arm, to read the F/T at a grasp
-        self.q_ref: np.ndarray | None = None
+        self.q_ref: np.ndarray | None = None  # set with the goals and the velocity command by _anchor
+        self.qd_command = self.goal_position = self.goal_rotation = None
         self.last_state_us: int | None = None
+        self.last_step: _Step | None = None
         self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0)
 
     # --- inputs -------------------------------------------------------------------------------------
@@ -84,6 +92,10 @@ class Servo(Service):
         self.target, self.target_us = msg, now
         self.commands = axis_commands(msg)
         self.ctx.metrics["targets"] += 1
+        step = self.last_step
+        if step is not None and now - step.now < CONTROL_PERIOD_S * 1e6:  # before the arm's next step
+            self._restore(step)
+            self._step(step.state, step.now, step.dt, now)
 
     def on_wam_ft(self, msg: msgs.wam_ft_t, now: int) -> None:
         self.sensor_force = np.array(msg.force)
@@ -93,11 +105,16 @@ class Servo(Service):
             self.payload.update(msg, world_force(self.sensor_force, self.arm_flange_rotation))
 
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
-        q, qd = np.array(msg.position), np.array(msg.velocity)
         # the arm's own sampling interval, not the arrivals' (which jitter with the bus and the
         # scheduler): the reference moves with the time the arm moved in
         dt = CONTROL_PERIOD_S if self.last_state_us is None else (msg.utime - self.last_state_us) / 1e6
         self.last_state_us = msg.utime
+        self.last_step = self._saved(msg, now, dt)
+        self._step(msg, now, dt, now)
+
+    def _step(self, msg: msgs.wam_state_t, now: int, dt: float, utime: int) -> None:
+        """One control step for the state ``msg`` at ``now``, its WAM_COMMAND stamped ``utime``."""
+        q, qd = np.array(msg.position), np.array(msg.velocity)
         if msg.safety != msgs.wam_state_t.SAFETY_ACTIVE or self.q_ref is None:
             self._anchor(q)  # idle or faulted: the motors do not follow; start again from where the arm is
         self._report_arm(msg)
@@ -107,7 +124,7 @@ class Servo(Service):
         gravity = frames_gravity_torques(self.description, arm_frames, payload_kg=self.payload.mass_kg)
         torque = self.loop.torques(qd_command, qd, self.q_ref - q, gravity, self.stall.scale)
         command = msgs.wam_command_t()
-        command.utime = now
+        command.utime = utime
         command.cause_utime = self.target.cause_utime if self.target else 0
         command.state_utime = msg.utime
         command.torque = torque.tolist()
@@ -181,6 +198,17 @@ class Servo(Service):
         acceleration limits and holds the pose where it stops."""
         return self.target is None or now - self.target_us > self.params.deadman_timeout_s * 1e6
 
+    def _saved(self, msg: msgs.wam_state_t, now: int, dt: float) -> "_Step":
+        stall = self.stall
+        return _Step(msg, now, dt, None if self.q_ref is None else self.q_ref.copy(),
+                     self.qd_command, self.goal_position, self.goal_rotation, stall.direction.copy(), stall.scale,
+                     stall.engaged)
+
+    def _restore(self, step: "_Step") -> None:
+        self.q_ref = None if step.q_ref is None else step.q_ref.copy()
+        self.qd_command, self.goal_position, self.goal_rotation = step.qd_command, step.goal_position, step.goal_rotation
+        self.stall.direction, self.stall.scale, self.stall.engaged = step.direction.copy(), step.scale, step.engaged
+
     def _anchor(self, q: np.ndarray) -> None:
         """Reference, goal and commanded velocity set to the measured arm at rest."""
         self.q_ref, self.qd_command = q.copy(), np.zeros(7)
@@ -197,3 +225,19 @@ class Servo(Service):
                 raise ValueError(f"pose target {np.round(msg.position, 3).tolist()} is {outside:.3f} m outside "
                                  f"the workspace box")
         return find_profile(msg.compliance_profile or self.params.default_profile)
+
+
+@dataclass(frozen=True)
+class _Step:
+    """A step's state and what it started from, to do it again with a newer target."""
+
+    state: msgs.wam_state_t
+    now: int
+    dt: float
+    q_ref: np.ndarray | None
+    qd_command: np.ndarray | None
+    goal_position: np.ndarray | None
+    goal_rotation: np.ndarray | None
+    direction: np.ndarray  # the stall detector's
+    scale: np.ndarray
+    engaged: bool

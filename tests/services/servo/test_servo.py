@@ -170,3 +170,42 @@ def test_the_reference_moves_with_the_arms_sampling_time_not_with_when_its_state
     jittered = reference_after([2_000 + (700 if i % 2 else -700) for i in range(40)])
     assert np.abs(regular - np.array(DESCRIPTION.arm.neutral_rad)).max() > 1e-4, "the reference moved"
     np.testing.assert_allclose(jittered, regular, atol=1e-12)
+
+
+def test_a_target_between_two_states_is_answered_at_once_as_if_it_had_come_before_the_state():
+    """The arm applies the newest command at its next step; answered only at the next state, the
+    user's command waited up to a period longer."""
+    from ait.runtime import Lockstep
+    from services.servo import Servo
+
+    def commands(target_after_state: bool) -> list[msgs.wam_command_t]:
+        sent = []
+        with Lockstep() as sim:
+            sim.add(Servo)
+            sim.tap("WAM_COMMAND", lambda _channel, data, _now: sent.append(msgs.wam_command_t.decode(data)))
+            sim.start()
+            sim.publish("SERVO_TARGET", target())
+            state = msgs.wam_state_t()
+            state.position, state.safety = list(DESCRIPTION.arm.neutral_rad), ACTIVE
+            moving = velocity_target(linear=(0.05, 0.0, 0.0))
+            moving.cause_utime = 123
+            first = sim.now
+            for step in range(16):
+                state.utime = first + 2_000 * (step + 1)
+                sim.run_until(state.utime)
+                if step == 10 and not target_after_state:
+                    sim.publish("SERVO_TARGET", moving)
+                sim.publish("WAM_STATE", state)
+                if step == 10 and target_after_state:
+                    sim.run_until(sim.now + 500)
+                    sim.publish("SERVO_TARGET", moving)
+        return sent
+
+    before, between = commands(False), commands(True)
+    assert len(between) == len(before) + 1, "one more command: the step done again"
+    again = between[11]
+    assert (again.cause_utime, again.state_utime) == (123, between[10].state_utime)
+    assert between[10].cause_utime == 0 and again.utime == between[10].utime + 500
+    assert before[10].torque != before[9].torque, "the moving target changes the torques"
+    for early, late in zip(before[10:], between[11:]):
+        assert (early.state_utime, early.torque) == (late.state_utime, late.torque)
