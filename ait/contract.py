@@ -25,7 +25,9 @@ def _channels(*channels: Channel) -> dict[str, Channel]:
 
 CHANNELS: dict[str, Channel] = _channels(
     Channel("WAM_STATE", msgs.wam_state_t, 500.0, "joint positions, velocities, torques, safety state"),
-    Channel("WAM_COMMAND", msgs.wam_command_t, 500.0, "joint torques (the WAM is torque-controlled)"),
+    Channel("WAM_COMMAND", msgs.wam_command_t, 550.0,
+            "joint torques (the WAM is torque-controlled): one per WAM_STATE and one per SERVO_TARGET"),
+    Channel("ARM_STATE", msgs.wam_state_t, 50.0, "WAM_STATE at 50 Hz, for the services that do not servo the arm"),
     Channel("WAM_FT", msgs.wam_ft_t, 500.0, "wrist force and torque, sensor frame"),
     Channel("HAND_STATE", msgs.hand_state_t, 50.0, "spread, inner/outer finger angles, breakaway, pad forces"),
     Channel("HAND_COMMAND", msgs.hand_command_t, 50.0, "per-motor velocity or position command"),

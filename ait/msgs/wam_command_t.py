@@ -9,7 +9,8 @@ import struct
 
 class wam_command_t(object):
     """
-    WAM_COMMAND, 500 Hz, from the servo. The WAM is torque-controlled (as under libbarrett):
+    WAM_COMMAND, 500 Hz (one per WAM_STATE, and one per SERVO_TARGET that arrives between two),
+    from the servo. The WAM is torque-controlled (as under libbarrett):
     the driver clips each torque to the joint's limit. A silence of more than the watchdog time
     (50 ms) faults the arm.
     """

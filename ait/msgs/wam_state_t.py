@@ -9,7 +9,7 @@ import struct
 
 class wam_state_t(object):
     """
-    WAM_STATE, 500 Hz, from the emulator or the WAM driver.
+    WAM_STATE, 500 Hz, from the emulator or the WAM driver; ARM_STATE, the same at 50 Hz.
     Joint order J1..J7 (base yaw .. wrist twist), angles as in the DH table of the robot description.
     """
 

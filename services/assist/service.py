@@ -31,7 +31,7 @@ class Assist(Service):
     Params = AssistParams
     inputs = (
         Input("USER_COMMAND", "on_command"),
-        Input("WAM_STATE", "on_wam_state"),
+        Input("ARM_STATE", "on_arm_state"),
         Input("HAND_STATE", "on_hand_state"),
         Input("OBJECTS", "on_objects"),
     )
@@ -57,7 +57,7 @@ class Assist(Service):
         self.last_command_us: int | None = None
         self.ctx.metrics.update(commands=0, assisted=0)
 
-    def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
+    def on_arm_state(self, msg: msgs.wam_state_t, now: int) -> None:
         self.q = np.array(msg.position)
 
     def on_hand_state(self, msg: msgs.hand_state_t, now: int) -> None:

@@ -48,7 +48,7 @@ class CalibrationParams:
     dwell_s: float = param(0.5, "after arriving the hand stays at the target this long, then the next trial")
     trial_timeout_s: float = param(5.0, "a trial not arrived by then is given up and the next one starts")
     close_s: float = param(1.2, "assist, held_out: the hand closes for this long before each out trial")
-    settle_s: float = param(0.3, "the first trial starts this long after the first WAM_STATE: the subject's "
+    settle_s: float = param(0.3, "the first trial starts this long after the first ARM_STATE: the subject's "
                                  "view of the arm is that late")
 
     def __post_init__(self):
@@ -72,7 +72,7 @@ class Calibration(Service):
     inputs = (
         Input("NEURAL_BINS", "on_bins"),
         Input("USER_COMMAND", "on_command"),
-        Input("WAM_STATE", "on_wam_state"),
+        Input("ARM_STATE", "on_arm_state"),
         Input("HAND_STATE", "on_hand_state"),
     )
     outputs = ("SERVO_TARGET", "TASK")
@@ -103,7 +103,7 @@ class Calibration(Service):
         """(T, N) counts and (T, 4) ideal velocities of the block's bins, in order."""
         return np.array(self.counts), np.array(self.ideals)
 
-    def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
+    def on_arm_state(self, msg: msgs.wam_state_t, now: int) -> None:
         self.position_rad = msg.position
         if self.first_state_us is None:
             self.first_state_us = now

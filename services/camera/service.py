@@ -1,7 +1,7 @@
 """The camera: an RGB-D sensor on the robot's neck, looking down at the table from above and behind
 the arm.
 
-In simulation it renders the scene the emulator reports (WAM_STATE, HAND_STATE, SIM_TRUTH) in a copy
+In simulation it renders the scene the emulator reports (ARM_STATE, HAND_STATE, SIM_TRUTH) in a copy
 of its own and gives the depth a structured-light sensor's noise; a camera driver serving the same
 CAMERA_RGBD replaces it on the real rig. Until the arm and the scene have been reported there is
 nothing to render: the metric ``waiting_for_scene`` says so.
@@ -71,7 +71,7 @@ class Camera(Service):
     background = True  # its frames may wait for the user's commands and the arm's control
     Params = CameraParams
     inputs = (
-        Input("WAM_STATE", "on_wam_state"),
+        Input("ARM_STATE", "on_arm_state"),
         Input("HAND_STATE", "on_hand_state"),
         Input("SIM_TRUTH", "on_sim_truth"),
     )
@@ -92,7 +92,7 @@ class Camera(Service):
     def stop(self, now: int) -> None:
         self.mirror.close()
 
-    def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
+    def on_arm_state(self, msg: msgs.wam_state_t, now: int) -> None:
         self.arm_rad = msg.position
 
     def on_hand_state(self, msg: msgs.hand_state_t, now: int) -> None:

@@ -1,6 +1,7 @@
 """The emulator: the WAM, its wrist F/T sensor, the BarrettHand and the scene, in PyBullet.
 
-It stands in for the hardware: it serves WAM_STATE and WAM_FT at 500 Hz and HAND_STATE at 50 Hz,
+It stands in for the hardware: it serves WAM_STATE and WAM_FT at 500 Hz, ARM_STATE (the newest
+WAM_STATE) and HAND_STATE at 50 Hz,
 takes WAM_COMMAND torques (clipped to the limits, as libbarrett's driver does) and HAND_COMMAND,
 and faults like the real arm (over-speed, command silence, absurd torque: the motors are then
 shorted and damp the motion). The simulation-only channels let the experimenter build scenes
@@ -57,9 +58,10 @@ class Emulator(Service):
         Input("HAND_COMMAND", "on_hand_command"),
         Input("SIM_CONTROL", "on_sim_control"),
     )
-    outputs = ("WAM_STATE", "WAM_FT", "HAND_STATE", "SIM_TRUTH", "SIM_EVENT")
+    outputs = ("WAM_STATE", "ARM_STATE", "WAM_FT", "HAND_STATE", "SIM_TRUTH", "SIM_EVENT")
     periodic = (
         Periodic("step", hz=500.0),
+        Periodic("publish_arm", hz=50.0),
         Periodic("publish_hand", hz=50.0),
         Periodic("publish_truth", hz=50.0),
     )
@@ -119,6 +121,12 @@ class Emulator(Service):
         self.ctx.publish("WAM_STATE", self._wam_state(now, q, qd, motors.torque_nm, applied_utime))
         self.last_state_utime = now
         self.ctx.publish("WAM_FT", self._wam_ft(now))
+
+    def publish_arm(self, now: int, dt: float) -> None:
+        """The newest WAM_STATE again, for the services that look at the arm as often as this
+        and need not wake for every state."""
+        if self.last_state_utime:
+            self.ctx.publish("ARM_STATE", self._state_msg)
 
     def publish_hand(self, now: int, dt: float) -> None:
         reading = self.world.hand_state()

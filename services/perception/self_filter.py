@@ -10,7 +10,7 @@ moves the hand's shapes by up to 3.3 cm in the worst combination of signs, less 
 2.5 cm margin, what such errors leave of the robot is slivers below segment's minimum cluster size
 (measured with the worst signs, neutral pose and hand at a cube).
 
-Joint angles come by joint name (``ait.robot.links``): J1..J7 from WAM_STATE, the fingers from
+Joint angles come by joint name (``ait.robot.links``): J1..J7 from ARM_STATE, the fingers from
 HAND_STATE; :func:`robot_joint_angles` assembles them.
 """
 

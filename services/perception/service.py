@@ -1,7 +1,7 @@
 """Perception: CAMERA_RGBD, with the robot's joint angles, to OBJECTS, the tracked objects on the table.
 
 Each frame goes through the pipeline (table, robot self-filter, segmentation, recognition) with the
-arm as WAM_STATE had it when the frame was taken, and its detections through the tracker, which
+arm as ARM_STATE had it when the frame was taken, and its detections through the tracker, which
 misses a track only where the frame shows its object whole: out of the picture, partly behind
 something nearer (the depth image says) or close to the robot (its filter takes the robot's points,
 and its hand covers what it holds or reaches), a track is kept as it was. OBJECTS go out once per
@@ -34,7 +34,7 @@ from services.perception.templates import load_templates
 from services.perception.tracking import Track, Tracker, TrackerParams
 
 WATCH_HZ = 5.0  # OBJECTS' least rate by the contract
-ARM_HISTORY = 250  # WAM_STATEs kept (0.5 s at 500 Hz) to find the arm as it was at a frame's time
+ARM_HISTORY = 25  # ARM_STATEs kept (0.5 s at 50 Hz) to find the arm as it was at a frame's time
 OPEN_FLAT_HAND = (0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))  # spread, inner, outer (rad) until HAND_STATE
 NUMBER = re.compile(r"[-+]?(\d+(\.\d*)?(e[-+]?\d+)?|nan|inf)", re.IGNORECASE)
 
@@ -61,7 +61,7 @@ class Perception(Service):
     Params = PerceptionParams
     inputs = (
         Input("CAMERA_RGBD", "on_frame"),
-        Input("WAM_STATE", "on_wam_state"),
+        Input("ARM_STATE", "on_arm_state"),
         Input("HAND_STATE", "on_hand_state"),
     )
     outputs = ("OBJECTS",)
@@ -82,7 +82,7 @@ class Perception(Service):
         self.skipping = Trouble(self.ctx, "perception", "skipping frames", "frames usable again")
         self.ctx.metrics.update(frames=0, frames_skipped=0, detections=0, tracks=0, tables_found=0)
 
-    def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
+    def on_arm_state(self, msg: msgs.wam_state_t, now: int) -> None:
         self.arm.append((msg.utime, msg.position))
 
     def on_hand_state(self, msg: msgs.hand_state_t, now: int) -> None:
@@ -93,7 +93,7 @@ class Perception(Service):
         started = clock()
         try:
             if not self.arm:
-                raise BadFrame("no WAM_STATE yet: the robot cannot be told from the objects")
+                raise BadFrame("no ARM_STATE yet: the robot cannot be told from the objects")
             frame = decode_frame(msg.width, msg.height, msg.fx, msg.fy, msg.cx, msg.cy, msg.position,
                                  msg.orientation, msg.depth_scale, msg.depth, msg.depth_encoding)
             decoded = clock()

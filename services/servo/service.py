@@ -206,7 +206,8 @@ class Servo(Service):
 
     def _restore(self, step: "_Step") -> None:
         self.q_ref = None if step.q_ref is None else step.q_ref.copy()
-        self.qd_command, self.goal_position, self.goal_rotation = step.qd_command, step.goal_position, step.goal_rotation
+        self.qd_command = step.qd_command
+        self.goal_position, self.goal_rotation = step.goal_position, step.goal_rotation
         self.stall.direction, self.stall.scale, self.stall.engaged = step.direction.copy(), step.scale, step.engaged
 
     def _anchor(self, q: np.ndarray) -> None:

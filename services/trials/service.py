@@ -110,7 +110,7 @@ class Trials(Service):
         Input("SIM_TRUTH", "on_truth"),
         Input("HAND_STATE", "on_hand_state"),
         Input("ASSIST_STATUS", "on_assist_status"),
-        Input("WAM_STATE", "on_wam_state"),
+        Input("ARM_STATE", "on_arm_state"),
         Input("SIM_EVENT", "on_sim_event"),
     )
     outputs = ("SIM_CONTROL", "TASK", "TRIAL_EVENT")
@@ -151,7 +151,7 @@ class Trials(Service):
         self.label_trouble.report("" if actual == self.params.mode else
                                   f"the assist runs {actual}, the trials are labelled {self.params.mode}")
 
-    def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
+    def on_arm_state(self, msg: msgs.wam_state_t, now: int) -> None:
         if self.phase in ("running", "replacing") and msg.safety in FAULTS:
             self._handle(self.scorer.declared(E.EVENT_FAILURE, f"arm faulted: {msg.safety_reason}"), now)
 

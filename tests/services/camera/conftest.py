@@ -82,10 +82,10 @@ class CameraRig:
             self.sim.add(Emulator, emulator_params)
         self.camera: Camera = self.sim.add(Camera, camera_params)
         self.frames: list[Frame] = []
-        self.wam_states: dict[int, msgs.wam_state_t] = {}
+        self.arm_states: dict[int, msgs.wam_state_t] = {}
         self.truths: dict[int, msgs.sim_truth_t] = {}
         self.sim.tap("CAMERA_RGBD", lambda channel, data, now: self.frames.append(Frame.decode(data)))
-        self.sim.tap("WAM_STATE", lambda channel, data, now: self.wam_states.update(
+        self.sim.tap("ARM_STATE", lambda channel, data, now: self.arm_states.update(
             {now: msgs.wam_state_t.decode(data)}))
         self.sim.tap("SIM_TRUTH", lambda channel, data, now: self.truths.update(
             {now: msgs.sim_truth_t.decode(data)}))

@@ -99,7 +99,7 @@ def test_a_5cm_cube_shows_at_its_place_and_height(cube_scene):
 
 def test_the_hand_shows_around_the_grasp_frame(cube_scene):
     rig, frame = cube_scene
-    arm_rad = np.array(rig.wam_states[frame.msg.utime].position)
+    arm_rad = np.array(rig.arm_states[frame.msg.utime].position)
     row, col, grasp_depth_m = frame.project(grasp_pose(load_description(), arm_rad)[:3, 3])
     around = np.s_[row - 4:row + 5, col - 4:col + 5]
     depth_m = frame.depth_m[around]
@@ -114,7 +114,7 @@ def run_camera_alone(seed: int) -> tuple[CameraRig, list[bytes]]:
     rig = CameraRig(seed=seed)
     payloads = []
     rig.sim.tap(".*", lambda channel, data, now: payloads.append(data))
-    rig.sim.publish("WAM_STATE", wam_state())
+    rig.sim.publish("ARM_STATE", wam_state())
     rig.sim.publish("SIM_TRUTH", sim_truth())
     rig.sim.run_for(0.2)
     rig.sim.close()
@@ -135,7 +135,7 @@ def test_the_same_seed_gives_the_same_frames_and_another_seed_other_noise():
 def test_nothing_is_published_before_the_arm_and_the_scene_are_known(camera_rig):
     rig = camera_rig()
     rig.sim.run_for(0.3)
-    rig.sim.publish("WAM_STATE", wam_state())
+    rig.sim.publish("ARM_STATE", wam_state())
     rig.sim.run_for(0.3)
     assert rig.frames == []
     assert rig.camera.ctx.metrics["waiting_for_scene"] == 1.0
@@ -147,7 +147,7 @@ def test_nothing_is_published_before_the_arm_and_the_scene_are_known(camera_rig)
 
 def test_an_unknown_object_type_is_logged_once_counted_and_the_rest_is_shown(camera_rig, caplog):
     rig = camera_rig(CameraParams(depth_noise=False))
-    rig.sim.publish("WAM_STATE", wam_state())
+    rig.sim.publish("ARM_STATE", wam_state())
     rig.sim.publish("SIM_TRUTH", sim_truth(extra=(Placement("mystery", "no_such_type", (0.6, -0.2, 0.05), IDENTITY),)))
     with caplog.at_level(logging.WARNING, logger="ait.camera"):
         rig.sim.run_for(0.3)
@@ -192,7 +192,7 @@ def test_in_real_time_the_heartbeat_carries_the_time_each_stage_of_a_frame_took(
     host = ServiceHost(Camera, CameraParams(), publish_bytes=lambda channel, data: None,
                        rng=np.random.default_rng(0), pid=0, measure_wall_time=True)
     host.start(0)
-    host.deliver("WAM_STATE", wam_state().encode(), 0)
+    host.deliver("ARM_STATE", wam_state().encode(), 0)
     host.deliver("SIM_TRUTH", sim_truth().encode(), 0)
     render = next(timer for timer in host.timers if timer.name == "render")
     render.fire(0, 0.1, 0.0)

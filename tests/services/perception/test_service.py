@@ -125,7 +125,7 @@ def recorded_frames() -> list[msgs.camera_rgbd_t]:
     sim.add(Camera)
     frames = []
     sim.tap("CAMERA_RGBD", lambda channel, data, now: frames.append(msgs.camera_rgbd_t.decode(data)))
-    sim.publish("WAM_STATE", wam_state())
+    sim.publish("ARM_STATE", wam_state())
     sim.publish("SIM_TRUTH", sim_truth("arat_cube_75mm"))
     sim.run_for(0.5)
     sim.close()
@@ -143,7 +143,7 @@ class Replay:
         self.heartbeats: list[msgs.heartbeat_t] = []
         self.sim.tap("OBJECTS", lambda channel, data, now: self.objects.append(msgs.objects_t.decode(data)))
         self.sim.tap("HEARTBEAT", lambda channel, data, now: self.heartbeats.append(msgs.heartbeat_t.decode(data)))
-        self.sim.publish("WAM_STATE", wam_state())
+        self.sim.publish("ARM_STATE", wam_state())
         self.sim.start()
         self.start_us = self.sim.now
 
