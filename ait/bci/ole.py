@@ -33,7 +33,12 @@ class OleDecoder(Decoder):
         weight = np.divide(1.0, self.normalised_noise_var, out=np.zeros(n_channels), where=self.used)
         # (P^T S^-1 P)^-1 P^T S^-1 diag(1/m): from raw rates, after subtracting the baselines
         weighted = preferred.T * np.divide(weight, depth_hz, out=np.zeros(n_channels), where=self.used)
-        self.matrix = np.linalg.solve(preferred.T @ (weight[:, None] * preferred), weighted)
+        information = preferred.T @ (weight[:, None] * preferred)
+        if (rank := np.linalg.matrix_rank(information)) < N_AXES:
+            raise ValueError(f"the decoder's channels are tuned to {rank} independent directions of the "
+                             f"{N_AXES} axes (vx, vy, vz, grasp): its calibration data did not move every "
+                             f"axis; record more targets")
+        self.matrix = np.linalg.solve(information, weighted)
         self.offset = self.matrix @ self.baselines_hz
 
     @classmethod

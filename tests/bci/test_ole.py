@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from ait.bci.encoding import VELOCITY_SCALE, Encoding, fit_encoding
 from ait.bci.ole import OleDecoder
@@ -78,3 +79,12 @@ def test_dead_and_excluded_channels_do_not_contribute():
     assert np.all(np.isfinite(decoder.matrix))
     np.testing.assert_array_equal(decoder.matrix[:, [3, 7]], 0.0)
     assert np.count_nonzero(decoder.used) == 8
+
+
+def test_channels_tuned_to_no_grasp_are_refused_with_what_to_do_not_a_singular_matrix():
+    """A short calibration whose grasp label never changed fits no channel to the grasp."""
+    rng = np.random.default_rng(1)
+    baselines_hz, modulation_hz = _known_encoding(rng, 8)
+    modulation_hz[:, 3] = 0.0
+    with pytest.raises(ValueError, match="3 independent directions .* record more targets"):
+        OleDecoder(baselines_hz, modulation_hz, np.ones(8), np.ones(8, bool), **BIN)
