@@ -5,14 +5,20 @@ is derived from the generated type itself (floating-point fields finite, variabl
 long as their size field, nested types recursively); the rules below add what the types cannot say:
 enum ranges, unit quaternions, value ranges and byte-array sizes. Reasons are short and free of
 values, so that they can be counted per reason.
+
+It runs for every message at 500 Hz, so each type's check is compiled once, as codecs.py does, into
+straight-line code from the generated metadata (``__slots__``, ``__typenames__``,
+``__dimensions__``) followed by the type's rule. The floating-point fields are summed with
+``math.fsum`` in one expression, which is finite only if every field is (a nan or an infinity
+makes it nan or infinite, or raises, as does an intermediate overflow); only when it is not are the
+fields looked at one by one, in order, for the reason. The hot rules test their conditions inline
+rather than through the helpers, a call each.
 """
 
 import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-
-import numpy as np
 
 from ait import msgs
 
@@ -36,10 +42,11 @@ class InvalidMessage(ValueError):
 
 def validate(msg) -> None:
     """Raises :class:`InvalidMessage` if ``msg`` breaks the contract of its type."""
-    _check_structure(msg)
-    rule = _RULES.get(type(msg))
-    if rule is not None:
-        rule(msg)
+    try:
+        validator = _VALIDATORS[type(msg)]
+    except KeyError:
+        validator = _VALIDATORS[type(msg)] = _compiled(type(msg), _RULES.get(type(msg)))
+    validator(msg)
 
 
 def check(condition: bool, reason: str) -> None:
@@ -51,6 +58,7 @@ def check(condition: bool, reason: str) -> None:
 
 _FLOATS = frozenset({"double", "float"})
 _PRIMITIVES = frozenset({"int8_t", "int16_t", "int32_t", "int64_t", "boolean", "byte", "string"}) | _FLOATS
+_VALIDATORS: dict[type, Callable[[object], None]] = {}  # structure and rule, compiled on first use
 
 
 @dataclass(frozen=True)
@@ -64,7 +72,6 @@ class _Structure:
     nested_arrays: tuple[str, ...]
 
 
-@functools.cache
 def _structure(msg_type: type) -> _Structure:
     sized, floats, float_arrays, nested, nested_arrays = [], [], [], [], []
     for name, typename, dims in zip(msg_type.__slots__, msg_type.__typenames__, msg_type.__dimensions__):
@@ -78,23 +85,43 @@ def _structure(msg_type: type) -> _Structure:
     return _Structure(tuple(sized), tuple(floats), tuple(float_arrays), tuple(nested), tuple(nested_arrays))
 
 
-def _check_structure(msg) -> None:
-    plan = _structure(type(msg))
-    # reasons are formatted only on failure: this runs for every message at 500 Hz
+@functools.cache
+def _structure_check(msg_type: type) -> Callable[[object], None]:
+    """The structural check alone: what a nested message gets (its rule, if any, is its parent's)."""
+    return _compiled(msg_type, None)
+
+
+def _compiled(msg_type: type, rule: Callable | None) -> Callable[[object], None]:
+    """Writes the type's structural check, then a call of its rule, and compiles them. In order: array
+    lengths, floats, float arrays, nested messages, arrays of them (the first failure's reason)."""
+    plan = _structure(msg_type)
+    env = {"InvalidMessage": InvalidMessage, "isfinite": math.isfinite, "fsum": math.fsum,
+           "structure": _structure_check, "rule": rule}
+    body = []
     for name, size in plan.sized:
-        if len(getattr(msg, name)) != getattr(msg, size):
-            raise InvalidMessage(f"length of {name}")
-    for name in plan.floats:
-        if not math.isfinite(getattr(msg, name)):
-            raise InvalidMessage(f"non-finite {name}")
-    for name in plan.float_arrays:
-        if not all(map(math.isfinite, getattr(msg, name))):
-            raise InvalidMessage(f"non-finite {name}")
+        body += [f"if len(msg.{name}) != msg.{size}:", f"    raise InvalidMessage({f'length of {name}'!r})"]
+    # plain floats added (fsum gives them): no numpy arithmetic on a service's numpy scalars
+    terms = [f"fsum(msg.{name})" for name in plan.float_arrays]
+    if plan.floats:
+        terms.insert(0, f"fsum(({''.join(f'msg.{name}, ' for name in plan.floats)}))")
+    if terms:
+        body += ["try:", f"    finite = isfinite({' + '.join(terms)})",
+                 "except (TypeError, ValueError, OverflowError):", "    finite = False",
+                 "if not finite:  # which field, or only an overflow of the sum"]
+        for name in plan.floats:
+            body += [f"    if not isfinite(msg.{name}):", f"        raise InvalidMessage({f'non-finite {name}'!r})"]
+        for name in plan.float_arrays:
+            body += [f"    if not all(map(isfinite, msg.{name})):",
+                     f"        raise InvalidMessage({f'non-finite {name}'!r})"]
     for name in plan.nested:
-        _check_structure(getattr(msg, name))
+        body.append(f"structure(type(msg.{name}))(msg.{name})")
     for name in plan.nested_arrays:
-        for item in getattr(msg, name):
-            _check_structure(item)
+        body += [f"for item in msg.{name}:", "    structure(type(item))(item)"]
+    if rule is not None:
+        body.append("rule(msg)")
+    source = "\n".join(["def validate(msg):", *(f"    {line}" for line in body or ["pass"]), ""])
+    exec(compile(source, f"<validation of {msg_type.__name__}>", "exec"), env)
+    return env["validate"]
 
 
 # --- helpers for the rules ---------------------------------------------------------------------
@@ -140,27 +167,41 @@ _ACTIONS = _enum_values(msgs.task_t, "ACTION_")
 _EVENTS = _enum_values(msgs.trial_event_t, "EVENT_")
 _HEARTBEAT_STATES = _enum_values(msgs.heartbeat_t, "STATE_")
 _MOTOR_MAX_RAD = (INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, SPREAD_MAX_RAD)
+_MODE_POSITION, _MODE_VELOCITY = msgs.hand_command_t.MODE_POSITION, msgs.hand_command_t.MODE_VELOCITY
+_TARGET_POSE, _HAND_PRESET = msgs.servo_target_t.TARGET_POSE, msgs.servo_target_t.HAND_PRESET
+_INNER_LOW, _INNER_HIGH = -ANGLE_TOLERANCE_RAD, INNER_LINK_MAX_RAD + ANGLE_TOLERANCE_RAD
+_SPREAD_LOW, _SPREAD_HIGH = -ANGLE_TOLERANCE_RAD, SPREAD_MAX_RAD + ANGLE_TOLERANCE_RAD
+
+# The rules of the types sent at 500 Hz or with every user command test their conditions inline (a
+# helper is a call each). Their floats are finite by then, so a range over an array is its min and
+# max (an empty array passes, as all() of nothing does).
 
 
 def _wam_state(m: msgs.wam_state_t) -> None:
-    _enum(m.safety, _SAFETY, "safety")
+    if m.safety not in _SAFETY:
+        raise InvalidMessage("unknown safety")
 
 
 def _hand_state(m: msgs.hand_state_t) -> None:
-    tol = ANGLE_TOLERANCE_RAD
-    _within(m.spread, -tol, SPREAD_MAX_RAD + tol, "spread")
-    check(all(-tol <= a <= INNER_LINK_MAX_RAD + tol for a in m.inner), "inner out of range")
-    check(all(f >= 0.0 for f in m.pad_force), "negative pad_force")
+    if not _SPREAD_LOW <= m.spread <= _SPREAD_HIGH:
+        raise InvalidMessage("spread out of range")
+    if len(m.inner) and not (_INNER_LOW <= min(m.inner) and max(m.inner) <= _INNER_HIGH):
+        raise InvalidMessage("inner out of range")
+    if len(m.pad_force) and not min(m.pad_force) >= 0.0:
+        raise InvalidMessage("negative pad_force")
 
 
 def _hand_command(m: msgs.hand_command_t) -> None:
     for mode, value, high in zip(m.mode, m.value, _MOTOR_MAX_RAD):
-        _enum(mode, _HAND_MOTOR_MODES, "mode")
-        if mode == msgs.hand_command_t.MODE_POSITION:
-            _within(value, 0.0, high, "position value")
-        elif mode == msgs.hand_command_t.MODE_VELOCITY:
-            _within(value, -MAX_FINGER_SPEED_RAD_S, MAX_FINGER_SPEED_RAD_S, "velocity value")
-    check(all(0.0 <= e <= 1.0 for e in m.max_effort), "max_effort out of range")
+        if mode not in _HAND_MOTOR_MODES:
+            raise InvalidMessage("unknown mode")
+        if mode == _MODE_POSITION:
+            if not 0.0 <= value <= high:
+                raise InvalidMessage("position value out of range")
+        elif mode == _MODE_VELOCITY and not -MAX_FINGER_SPEED_RAD_S <= value <= MAX_FINGER_SPEED_RAD_S:
+            raise InvalidMessage("velocity value out of range")
+    if len(m.max_effort) and not (0.0 <= min(m.max_effort) and max(m.max_effort) <= 1.0):
+        raise InvalidMessage("max_effort out of range")
 
 
 def _sim_object(m: msgs.sim_object_t) -> None:
@@ -200,12 +241,15 @@ def _neural_bins(m: msgs.neural_bins_t) -> None:
     check(m.num_channels > 0, "no channels")
     check(m.bin_width_us > 0, "bin_width_us not positive")
     check(m.counts_size == 2 * m.num_channels, "counts_size does not match num_channels")
-    check(int(np.frombuffer(m.counts, dtype="<i2").min()) >= 0, "negative counts")
+    # a little-endian int16 is negative when its high byte (the odd ones) is 0x80 or more
+    check(bytes(m.counts)[1::2].isascii(), "negative counts")
 
 
 def _user_command(m: msgs.user_command_t) -> None:
-    _norm_at_most(m.velocity, MAX_USER_SPEED_M_S, "velocity")
-    _within(m.grasp_velocity, -1.0, 1.0, "grasp_velocity")
+    if not math.hypot(*m.velocity) <= MAX_USER_SPEED_M_S:
+        raise InvalidMessage("velocity too large")
+    if not -1.0 <= m.grasp_velocity <= 1.0:
+        raise InvalidMessage("grasp_velocity out of range")
 
 
 def _detected_object(m: msgs.detected_object_t) -> None:
@@ -222,20 +266,28 @@ def _objects(m: msgs.objects_t) -> None:
 
 
 def _servo_target(m: msgs.servo_target_t) -> None:
-    _enum(m.translation_mode, _TARGET_MODES, "translation_mode")
-    _enum(m.rotation_mode, _TARGET_MODES, "rotation_mode")
-    _enum(m.hand_mode, _TARGET_HAND_MODES, "hand_mode")
-    pose = msgs.servo_target_t.TARGET_POSE
-    if m.rotation_mode == pose:
-        _unit_quaternion(m.orientation, "orientation")
-        check(m.max_angular_speed > 0, "max_angular_speed not positive")
-    if m.translation_mode == pose:
-        check(m.max_linear_speed > 0, "max_linear_speed not positive")
-    _norm_at_most(m.linear_velocity, MAX_USER_SPEED_M_S, "linear_velocity")
-    _norm_at_most(m.angular_velocity, MAX_ANGULAR_SPEED_RAD_S, "angular_velocity")
-    _within(m.hand_velocity, -1.0, 1.0, "hand_velocity")
-    _within(m.squeeze, 0.0, 1.0, "squeeze")
-    if m.hand_mode == msgs.servo_target_t.HAND_PRESET:
+    if m.translation_mode not in _TARGET_MODES:
+        raise InvalidMessage("unknown translation_mode")
+    if m.rotation_mode not in _TARGET_MODES:
+        raise InvalidMessage("unknown rotation_mode")
+    if m.hand_mode not in _TARGET_HAND_MODES:
+        raise InvalidMessage("unknown hand_mode")
+    if m.rotation_mode == _TARGET_POSE:
+        if not abs(math.hypot(*m.orientation) - 1.0) <= QUATERNION_NORM_TOLERANCE:
+            raise InvalidMessage("orientation not a unit quaternion")
+        if not m.max_angular_speed > 0:
+            raise InvalidMessage("max_angular_speed not positive")
+    if m.translation_mode == _TARGET_POSE and not m.max_linear_speed > 0:
+        raise InvalidMessage("max_linear_speed not positive")
+    if not math.hypot(*m.linear_velocity) <= MAX_USER_SPEED_M_S:
+        raise InvalidMessage("linear_velocity too large")
+    if not math.hypot(*m.angular_velocity) <= MAX_ANGULAR_SPEED_RAD_S:
+        raise InvalidMessage("angular_velocity too large")
+    if not -1.0 <= m.hand_velocity <= 1.0:
+        raise InvalidMessage("hand_velocity out of range")
+    if not 0.0 <= m.squeeze <= 1.0:
+        raise InvalidMessage("squeeze out of range")
+    if m.hand_mode == _HAND_PRESET:
         check(all(0.0 <= a <= high for a, high in zip(m.hand_preset, _MOTOR_MAX_RAD)),
               "hand_preset out of range")
 
