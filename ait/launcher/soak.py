@@ -92,6 +92,7 @@ class Observed:
     states_per_second: Counter = field(default_factory=Counter)  # wall second -> WAM_STATEs
     hops: Hops = field(default_factory=Hops)
     faults: Counter = field(default_factory=Counter)  # (kind, first words of the reason) -> count
+    fault_log: list[str] = field(default_factory=list)  # each fault: when, in which trial, why
     trials: Counter = field(default_factory=Counter)  # (object, ending) -> count
     cpu_shares: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
     task_windows: dict[tuple[str, str], list] = field(default_factory=lambda: defaultdict(list))
@@ -100,13 +101,19 @@ class Observed:
     losses: Losses | None = None  # from the log, when read
     torque_ages: TorqueAges = field(default_factory=TorqueAges)
     _safety: int = WAM.SAFETY_IDLE
+    _first_us: int | None = None
+    _trial: str = "before the first trial"
 
     def on_message(self, channel: str, data: bytes, arrival_us: int) -> None:
+        if self._first_us is None:
+            self._first_us = arrival_us
         if channel == "WAM_STATE":
             state = WAM.decode(data)
             self.states_per_second[arrival_us // 1_000_000] += 1
             if state.safety in FAULTS and state.safety != self._safety:
                 self.faults[FAULTS[state.safety], _cause(state.safety_reason)] += 1
+                self.fault_log.append(f"{(arrival_us - self._first_us) / 1e6:.1f} s in, {self._trial}: "
+                                      f"{state.safety_reason}")
             self._safety = state.safety
             self.hops.add(channel, arrival_us, state)
             self.torque_ages.on_state(state)
@@ -118,8 +125,11 @@ class Observed:
             self.hops.add(channel, arrival_us, TYPES[channel].decode(data))
         elif channel == "TRIAL_EVENT":
             event = msgs.trial_event_t.decode(data)
+            if event.event == msgs.trial_event_t.EVENT_START:
+                self._trial = f"in a trial of {event.object}"
             if event.event in ENDINGS:
                 self.trials[event.object, ENDINGS[event.event]] += 1
+                self._trial = f"after a trial of {event.object} ({ENDINGS[event.event]})"
         elif channel == "HEARTBEAT":
             beat = msgs.heartbeat_t.decode(data)
             metrics = dict(zip(beat.metric_names, beat.metric_values))
@@ -189,6 +199,7 @@ def report(seen: Observed, minutes: float, rig_cpu_share: float | None, log_mb_s
                          f"{windows[-1].overruns - windows[0].overruns} overruns")  # counted since its start
     faults = ", ".join(f"{kind} ({cause}) {n}" for (kind, cause), n in sorted(seen.faults.items()))
     lines.append(f"arm faults: {faults or 'none'}")
+    lines.extend(f"  {fault}" for fault in seen.fault_log)
     cpu = {name: float(np.mean(shares)) for name, shares in sorted(seen.cpu_shares.items())}
     lines.append("CPU, share of one core (mean of the heartbeats): "
                  + ", ".join(f"{name} {share:.2f}" for name, share in cpu.items())

@@ -24,6 +24,18 @@ def test_faults_are_counted_once_each_by_kind_and_cause():
     assert seen.faults == {("velocity", "J7 over speed"): 1, ("watchdog", "no WAM_COMMAND for ms"): 1}
 
 
+def test_each_fault_is_reported_with_when_and_in_which_trial():
+    seen = Observed()
+    seen.on_message("WAM_STATE", state(0), 1_000_000)
+    for kind, at_us in ((msgs.trial_event_t.EVENT_START, 2_000_000), (msgs.trial_event_t.EVENT_TIMEOUT, 3_000_000)):
+        event = msgs.trial_event_t()
+        event.object, event.event = "cube_100mm", kind
+        seen.on_message("TRIAL_EVENT", event.encode(), at_us)
+    seen.on_message("WAM_STATE", state(2, WAM.SAFETY_FAULT_VELOCITY, "J6 at 2.57 rad/s (limit 2.50)"), 3_500_000)
+    assert "  2.5 s in, after a trial of cube_100mm (timeout): J6 at 2.57 rad/s (limit 2.50)" in report(
+        seen, 1, None, None).splitlines()
+
+
 def test_the_state_rate_is_counted_per_whole_second_at_the_listener():
     seen = Observed()
     for i in range(1500):  # 500 Hz for 3 s
