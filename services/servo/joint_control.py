@@ -7,6 +7,7 @@ what the stall detection watches. There is no D term: it would act on the measur
 and the light wrist (its J5-J7 mode of ~3e-4 kg m^2) takes no more velocity feedback than it has.
 """
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,6 +60,12 @@ class StallDetector:
     @property
     def stalled(self) -> np.ndarray:
         return self.direction != 0
+
+    def copy(self) -> "StallDetector":
+        """The detector as it is now, to go back to (``update`` changes ``direction`` in place)."""
+        twin = copy.copy(self)
+        twin.direction = self.direction.copy()
+        return twin
 
     def update(self, integral_torques: np.ndarray, qd_desired: np.ndarray, dt: float) -> np.ndarray:
         """Called every control step; returns the joints that recovered in it (their references

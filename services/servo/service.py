@@ -199,16 +199,14 @@ class Servo(Service):
         return self.target is None or now - self.target_us > self.params.deadman_timeout_s * 1e6
 
     def _saved(self, msg: msgs.wam_state_t, now: int, dt: float) -> "_Step":
-        stall = self.stall
-        return _Step(msg, now, dt, None if self.q_ref is None else self.q_ref.copy(),
-                     self.qd_command, self.goal_position, self.goal_rotation, stall.direction.copy(), stall.scale,
-                     stall.engaged)
+        return _Step(msg, now, dt, None if self.q_ref is None else self.q_ref.copy(), self.qd_command,
+                     self.goal_position, self.goal_rotation, self.stall.copy())
 
     def _restore(self, step: "_Step") -> None:
         self.q_ref = None if step.q_ref is None else step.q_ref.copy()
         self.qd_command = step.qd_command
         self.goal_position, self.goal_rotation = step.goal_position, step.goal_rotation
-        self.stall.direction, self.stall.scale, self.stall.engaged = step.direction.copy(), step.scale, step.engaged
+        self.stall = step.stall.copy()
 
     def _anchor(self, q: np.ndarray) -> None:
         """Reference, goal and commanded velocity set to the measured arm at rest."""
@@ -239,6 +237,4 @@ class _Step:
     qd_command: np.ndarray | None
     goal_position: np.ndarray | None
     goal_rotation: np.ndarray | None
-    direction: np.ndarray  # the stall detector's
-    scale: np.ndarray
-    engaged: bool
+    stall: StallDetector

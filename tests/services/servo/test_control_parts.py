@@ -62,6 +62,18 @@ def test_a_stall_ramps_the_joint_down_and_recovers_when_commanded_away():
     np.testing.assert_allclose(detector.scale, [0.2, 1.0])
 
 
+def test_a_copy_of_the_stall_detector_stays_as_it_was_when_the_detector_goes_on():
+    """The servo keeps one to do a step again with a newer target."""
+    detector = StallDetector(np.array([5.0, 5.0]), ramp_s=0.5, release_rad_s=0.02)
+    detector.update(np.array([6.0, 1.0]), np.array([0.1, 0.1]), 0.1)
+    saved = detector.copy()
+    detector.update(np.array([0.0, 6.0]), np.array([-0.05, 0.1]), 0.1)  # J1 recovers, J2 stalls
+    np.testing.assert_array_equal(detector.stalled, [False, True])
+    np.testing.assert_array_equal(saved.stalled, [True, False])
+    np.testing.assert_allclose(saved.scale, [0.8, 1.0])
+    assert saved.engaged
+
+
 def test_the_compliance_offset_for_a_known_jacobian_and_force():
     flange = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # flange x along world y
     force = world_force(np.array([10.0, 0.0, 0.0]), flange)
