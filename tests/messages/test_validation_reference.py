@@ -1,23 +1,28 @@
 """The compiled validation gives the verdicts and reasons of a straightforward one, on many random
 and edge-case messages of every type.
 
-The reference below is the implementation that the compiled one replaced: a structural check that
-walks the generated metadata field by field with ``math.isfinite``, and the rules through their
-helpers, with numpy for the neural counts. Both must accept the same messages, refuse the same ones
-for the same reason, and fail alike (the same exception type) on values that are not numbers.
+The reference below is what the compiled one replaced: a structural check that walks the generated
+metadata field by field with ``math.isfinite``, and the hot rules through their helpers, with numpy
+for the neural counts; the rules left as they were, and the helpers, are the package's own. Both
+must accept the same messages, refuse the same ones for the same reason, and fail alike (the same
+exception type) on values that are not numbers.
 """
 
 import functools
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable
 
 import numpy as np
 import pytest
 
-from ait import msgs
+from ait import msgs, validation
 from ait.runtime.codecs import codec
-from ait.validation import (
+from ait.validation import (  # the package's helpers, whose code the compiled validation did not change
+    _HAND_MOTOR_MODES,
+    _MOTOR_MAX_RAD,
+    _SAFETY,
+    _TARGET_HAND_MODES,
+    _TARGET_MODES,
     ANGLE_TOLERANCE_RAD,
     INNER_LINK_MAX_RAD,
     MAX_ANGULAR_SPEED_RAD_S,
@@ -26,6 +31,12 @@ from ait.validation import (
     QUATERNION_NORM_TOLERANCE,
     SPREAD_MAX_RAD,
     InvalidMessage,
+    _enum,
+    _norm_at_most,
+    _Structure,
+    _unit_quaternion,
+    _within,
+    check,
     validate,
 )
 from tests.messages.test_bindings import TYPES
@@ -40,26 +51,10 @@ def reference(msg) -> None:
         rule(msg)
 
 
-def check(condition: bool, reason: str) -> None:
-    if not condition:
-        raise InvalidMessage(reason)
-
-
 # --- structure, derived from the generated type ------------------------------------------------
 
 _FLOATS = frozenset({"double", "float"})
 _PRIMITIVES = frozenset({"int8_t", "int16_t", "int32_t", "int64_t", "boolean", "byte", "string"}) | _FLOATS
-
-
-@dataclass(frozen=True)
-class _Structure:
-    """What the structural check looks at in one type, worked out once per type."""
-
-    sized: tuple[tuple[str, str], ...]  # (array, its size field)
-    floats: tuple[str, ...]
-    float_arrays: tuple[str, ...]
-    nested: tuple[str, ...]
-    nested_arrays: tuple[str, ...]
 
 
 @functools.cache
@@ -95,50 +90,7 @@ def _check_structure(msg) -> None:
             _check_structure(item)
 
 
-# --- helpers for the rules ---------------------------------------------------------------------
-
-def _enum_values(msg_type: type, prefix: str) -> frozenset[int]:
-    values = frozenset(v for k, v in vars(msg_type).items() if k.startswith(prefix) and isinstance(v, int))
-    assert values, f"{msg_type.__name__} has no constants {prefix}*"
-    return values
-
-
-def _enum(value: int, allowed: frozenset[int], field: str) -> None:
-    if value not in allowed:
-        raise InvalidMessage(f"unknown {field}")
-
-
-def _unit_quaternion(q: Sequence[float], field: str) -> None:
-    if not abs(math.hypot(*q) - 1.0) <= QUATERNION_NORM_TOLERANCE:
-        raise InvalidMessage(f"{field} not a unit quaternion")
-
-
-def _within(value: float, low: float, high: float, field: str) -> None:
-    if not low <= value <= high:
-        raise InvalidMessage(f"{field} out of range")
-
-
-def _norm_at_most(vector: Sequence[float], limit: float, field: str) -> None:
-    if not math.hypot(*vector) <= limit:
-        raise InvalidMessage(f"{field} too large")
-
-
 # --- rules per type ----------------------------------------------------------------------------
-
-_SAFETY = _enum_values(msgs.wam_state_t, "SAFETY_")
-_DEPTH_ENCODINGS = _enum_values(msgs.camera_rgbd_t, "DEPTH_")
-_COLOR_ENCODINGS = _enum_values(msgs.camera_rgbd_t, "COLOR_")
-_HAND_MOTOR_MODES = _enum_values(msgs.hand_command_t, "MODE_")
-_SIM_OPS = _enum_values(msgs.sim_control_t, "OP_")
-_TARGET_MODES = _enum_values(msgs.servo_target_t, "TARGET_")
-_TARGET_HAND_MODES = _enum_values(msgs.servo_target_t, "HAND_")
-_ASSIST_MODES = _enum_values(msgs.assist_status_t, "MODE_")
-_ASSIST_HAND = _enum_values(msgs.assist_status_t, "HAND_")
-_ACTIONS = _enum_values(msgs.task_t, "ACTION_")
-_EVENTS = _enum_values(msgs.trial_event_t, "EVENT_")
-_HEARTBEAT_STATES = _enum_values(msgs.heartbeat_t, "STATE_")
-_MOTOR_MAX_RAD = (INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, SPREAD_MAX_RAD)
-
 
 def _wam_state(m: msgs.wam_state_t) -> None:
     _enum(m.safety, _SAFETY, "safety")
@@ -161,39 +113,6 @@ def _hand_command(m: msgs.hand_command_t) -> None:
     check(all(0.0 <= e <= 1.0 for e in m.max_effort), "max_effort out of range")
 
 
-def _sim_object(m: msgs.sim_object_t) -> None:
-    check(bool(m.name), "empty name")
-    _unit_quaternion(m.orientation, "orientation")
-
-
-def _sim_truth(m: msgs.sim_truth_t) -> None:
-    for obj in m.objects:
-        _sim_object(obj)
-
-
-def _sim_control(m: msgs.sim_control_t) -> None:
-    _enum(m.op, _SIM_OPS, "op")
-    if m.op != msgs.sim_control_t.OP_RESET:
-        check(bool(m.name), "empty name")
-    if m.op == msgs.sim_control_t.OP_SPAWN:
-        check(bool(m.type), "empty type")
-    if m.op in (msgs.sim_control_t.OP_SPAWN, msgs.sim_control_t.OP_PLACE):
-        _unit_quaternion(m.orientation, "orientation")
-
-
-def _camera_rgbd(m: msgs.camera_rgbd_t) -> None:
-    check(m.width > 0 and m.height > 0, "empty image")
-    check(m.fx > 0 and m.fy > 0, "focal length not positive")
-    check(m.depth_scale > 0, "depth_scale not positive")
-    _enum(m.depth_encoding, _DEPTH_ENCODINGS, "depth_encoding")
-    _enum(m.color_encoding, _COLOR_ENCODINGS, "color_encoding")
-    check(m.depth_encoding != msgs.camera_rgbd_t.DEPTH_RAW or m.depth_size == 2 * m.width * m.height,
-          "depth_size does not match width x height")
-    check(m.color_encoding != msgs.camera_rgbd_t.COLOR_RAW or m.color_size == 3 * m.width * m.height,
-          "color_size does not match width x height")
-    _unit_quaternion(m.orientation, "orientation")
-
-
 def _neural_bins(m: msgs.neural_bins_t) -> None:
     check(m.num_channels > 0, "no channels")
     check(m.bin_width_us > 0, "bin_width_us not positive")
@@ -204,19 +123,6 @@ def _neural_bins(m: msgs.neural_bins_t) -> None:
 def _user_command(m: msgs.user_command_t) -> None:
     _norm_at_most(m.velocity, MAX_USER_SPEED_M_S, "velocity")
     _within(m.grasp_velocity, -1.0, 1.0, "grasp_velocity")
-
-
-def _detected_object(m: msgs.detected_object_t) -> None:
-    check(m.track_id >= 0, "negative track_id")
-    check(bool(m.type), "empty type")
-    _unit_quaternion(m.orientation, "orientation")
-    _within(m.score, 0.0, 1.0, "score")
-
-
-def _objects(m: msgs.objects_t) -> None:
-    for obj in m.objects:
-        _detected_object(obj)
-    check(len({o.track_id for o in m.objects}) == len(m.objects), "duplicate track_id")
 
 
 def _servo_target(m: msgs.servo_target_t) -> None:
@@ -238,47 +144,15 @@ def _servo_target(m: msgs.servo_target_t) -> None:
               "hand_preset out of range")
 
 
-def _assist_status(m: msgs.assist_status_t) -> None:
-    _enum(m.mode, _ASSIST_MODES, "mode")
-    _enum(m.hand_assist, _ASSIST_HAND, "hand_assist")
-    check(all(0.0 <= p <= 1.0 for p in m.goal_probability), "goal_probability out of range")
-    if m.num_goals:
-        check(abs(sum(m.goal_probability) - 1.0) <= 1e-6, "goal_probability does not sum to 1")
-    _within(m.alpha, 0.0, 1.0, "alpha")
-
-
-def _task(m: msgs.task_t) -> None:
-    _enum(m.action, _ACTIONS, "action")
-    check(m.lift_height >= 0, "negative lift_height")
-
-
-def _trial_event(m: msgs.trial_event_t) -> None:
-    _enum(m.event, _EVENTS, "event")
-    check(m.elapsed_s >= 0, "negative elapsed_s")
-
-
-def _heartbeat(m: msgs.heartbeat_t) -> None:
-    _enum(m.state, _HEARTBEAT_STATES, "state")
-    check(bool(m.name), "empty name")
-
-
+# the rules the compiled validation rewrote, as they were; the others are the package's
 _RULES: dict[type, Callable] = {
+    **validation._RULES,
     msgs.wam_state_t: _wam_state,
     msgs.hand_state_t: _hand_state,
     msgs.hand_command_t: _hand_command,
-    msgs.sim_object_t: _sim_object,
-    msgs.sim_truth_t: _sim_truth,
-    msgs.sim_control_t: _sim_control,
-    msgs.camera_rgbd_t: _camera_rgbd,
     msgs.neural_bins_t: _neural_bins,
     msgs.user_command_t: _user_command,
-    msgs.detected_object_t: _detected_object,
-    msgs.objects_t: _objects,
     msgs.servo_target_t: _servo_target,
-    msgs.assist_status_t: _assist_status,
-    msgs.task_t: _task,
-    msgs.trial_event_t: _trial_event,
-    msgs.heartbeat_t: _heartbeat,
 }
 
 
