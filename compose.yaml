@@ -124,7 +124,8 @@ services:
     <<: [*service, *realtime]
     # NEURAL_BINS to USER_COMMAND. It refuses to start without its decoder file, which calibration
     # writes (the rig config's decoder.decoder_path): `python scripts/make_decoder.py
-    # decoders/subject_1.npz` (/rig/decoders in the container, ./decoders under `ait rig up`)
+    # decoders/subject_1.npz` (/rig/decoders in the container, ./decoders under `ait rig up`, which
+    # makes it when it is missing and the rig's subject is simulated)
     command: ["ait", "run", "decoder"]
     volumes:  # (a service's own volumes replace the shared ones)
       - ./config:/rig/config:ro

@@ -15,8 +15,8 @@ emulator:
 assist:
   mode: ait             # autonomy infused teleoperation; dc: the user's velocities as they are
 decoder:
-  # written by calibration: `python scripts/make_decoder.py decoders/subject_1.npz` (`./scripts/rig`
-  # does it); for subject 2, also expected_channels: 384 and the subject's profile: subject_2
+  # written by calibration: `python scripts/make_decoder.py decoders/subject_1.npz` (`ait rig up`
+  # does it when missing, for the simulated subject's profile); for subject 2, also expected_channels: 384 and the subject's profile: subject_2
   decoder_path: decoders/subject_1.npz
 trials:
   mode: ait             # the label of its TRIAL_EVENTs: the mode the assist runs in

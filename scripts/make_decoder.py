@@ -15,13 +15,11 @@ Usage: python scripts/make_decoder.py OUT [--profile subject_1] [--seed 0]
 import argparse
 from pathlib import Path
 
-import numpy as np
 import yaml
 
-from ait.bci.calibration import simulate_calibration
 from ait.bci.population import PROFILES
 from ait.calibration.cli import report_path
-from ait.calibration.session import summary
+from ait.calibration.quick import write_quick_decoder
 
 
 def main() -> None:
@@ -32,13 +30,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="the calibration session")
     args = parser.parse_args()
 
-    profile = profiles[args.profile]
-    result = simulate_calibration(profile, np.random.default_rng(args.seed))
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    result.step2_decoder.save(args.out)
-    report = {"profile": profile.name, "seed": args.seed, "kind": result.step2_decoder.kind,
-              "channels": profile.n_channels, "step1": summary(result.step1), "step2": summary(result.step2)}
-    report_path(args.out).write_text(yaml.safe_dump(report, sort_keys=False))
+    report = write_quick_decoder(args.out, profiles[args.profile], args.seed)
     print(yaml.safe_dump(report, sort_keys=False), end="")
     print(f"decoder in {args.out}, report in {report_path(args.out)}")
 

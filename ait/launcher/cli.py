@@ -21,6 +21,8 @@ from pathlib import Path
 
 import yaml
 
+from ait.bci.population import PROFILES
+from ait.calibration.quick import write_quick_decoder
 from ait.launcher.compose import ComposeError, ServiceSpec, load_compose
 from ait.launcher.soak import ARAT_OBJECTS
 from ait.launcher.soak import soak as soak_rig
@@ -33,6 +35,7 @@ from ait.runtime.transport import LcmUnavailable, bus_url, check_bus
 REPO = Path(__file__).resolve().parents[2]
 REPO_COMPOSE_FILE = REPO / "compose.yaml"
 DEFAULT_RIG_CONFIG = Path("config") / "rig.yaml"  # beside the compose file
+QUICK_CALIBRATION_SESSION = 0  # the session scripts/make_decoder.py calibrates by default
 
 
 def add_parser(subparsers) -> None:
@@ -99,6 +102,8 @@ def up_command(args) -> int:
             print("error: not starting the rig: its services could not talk to each other", file=sys.stderr)
             return 1
         if configured:
+            if not decoder_ready(config_path, compose.project_dir, [spec.name for spec in specs]):
+                return 1
             specs = [with_rig_config(spec, config_path) for spec in specs]
         supervisor = Supervisor(specs, cwd=compose.project_dir, grace_s=args.grace_s)
         for signum in (signal.SIGINT, signal.SIGTERM):
@@ -165,6 +170,27 @@ def rig_services(config_path: Path) -> tuple[str, ...]:
     """The services a written rig config runs (read as data: the launcher imports no service)."""
     data = yaml.safe_load(config_path.read_text())
     return running(data["services"], data["objects_from"])
+
+
+def decoder_ready(config_path: Path, project_dir: Path, starting: list[str]) -> bool:
+    """Whether the decoder about to start has its file. On a fresh clone it has none: when the rig's
+    subject is simulated, the quick calibration on its profile makes it, as a lab calibrates first;
+    a rig without the simulated subject is told how to calibrate."""
+    data = yaml.safe_load(config_path.read_text())
+    if "decoder" not in starting:
+        return True
+    path = project_dir / data["decoder"]["decoder_path"]
+    if path.exists():
+        return True
+    if "subject" not in data["services"]:
+        print(f"error: not starting the rig: the decoder's file {path} is missing; calibrate one with "
+              f"`ait calibrate --out {path}`", file=sys.stderr)
+        return False
+    profile = {profile.name: profile for profile in PROFILES}[data["subject"]["profile"]]
+    print(f"rig: no decoder at {path}: calibrating one on simulated {profile.name} (the quick calibration, "
+          f"session {QUICK_CALIBRATION_SESSION})", flush=True)
+    write_quick_decoder(path, profile, QUICK_CALIBRATION_SESSION)
+    return True
 
 
 def with_rig_config(spec: ServiceSpec, path: Path) -> ServiceSpec:

@@ -104,3 +104,28 @@ def test_up_refuses_a_bad_rig_config_and_says_where(compose_file, tmp_path):
     out.wait_for("error: not starting the rig: ait rig config: --set: assist.hand.release_threshold: expected a "
                  "number, got 'high'")
     assert not out.matches("started")
+
+
+@pytest.mark.parametrize("with_subject", [True, False])
+def test_up_calibrates_a_missing_decoder_for_the_simulated_subject_or_refuses_without_one(
+        compose_file, tmp_path, with_subject):
+    """A fresh clone has no decoder file: a rig with the simulated subject calibrates one on the
+    subject's profile before anything starts; a rig without it says how to calibrate."""
+    stand_in = {"command": ["sh", "-c", "sleep 60"]}  # the launcher's check is all that is tested
+    path = compose_file(yaml.safe_dump({"services": {"decoder": stand_in, "subject": stand_in}}))
+    services = "[decoder, subject]" if with_subject else "[decoder]"
+    config = tmp_path / "rig.yaml"
+    config.write_text(f"services: {services}\nobjects_from: none\ndecoder: {{decoder_path: decoders/new.npz}}\n")
+    launcher, out = rig("up", "--file", str(path), "--config", str(config), url=private_url())
+    decoder = tmp_path / "decoders" / "new.npz"
+    if with_subject:
+        try:
+            out.wait_for(r"started decoder", timeout_s=60)
+        finally:
+            assert stop(launcher, timeout_s=10) == 0, out
+        assert out.matches(f"no decoder at {decoder}: calibrating one on simulated subject_1"), out
+        assert decoder.is_file() and decoder.with_suffix(".report.yaml").is_file()
+    else:
+        assert launcher.wait(timeout=60) == 1
+        out.wait_for(f"the decoder's file {decoder} is missing; calibrate one with `ait calibrate --out {decoder}`")
+        assert not out.matches("started") and not decoder.exists()
