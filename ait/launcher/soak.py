@@ -12,6 +12,7 @@ The whole rig's CPU is every process of the launcher's session; the rig's output
 its log.
 """
 
+import contextlib
 import os
 import select
 import signal
@@ -255,19 +256,43 @@ def soak(args, compose_path: Path) -> int:
             return 2
         (project_dir / "logs").mkdir(exist_ok=True)
         output = project_dir / "logs" / time.strftime("soak-%Y%m%d-%H%M%S.out")
-        with open(output, "w") as rig_output:
+        with open(output, "w") as rig_output, _stopped_by_signals():
             run = Soak(args, compose_path, config, rig_output)
             try:
                 run.listen()
             except RuntimeError as error:  # the rig did not come up
                 print(f"ait rig soak: {error}; the rig's output: {output}", file=sys.stderr)
                 return 2
+            except Interrupted as signal_name:
+                print(f"ait rig soak: stopped by {signal_name}, and so is the rig; its output: {output}",
+                      file=sys.stderr)
+                return 130
             finally:
                 run.stop()
     run.read_log()
     print(run.report(), end="")
     print(f"the rig's output: {output}; its log: {run.log}")
     return 0
+
+
+class Interrupted(Exception):
+    """SIGINT or SIGTERM: the soak stops, and stops its rig (a launcher in a session of its own,
+    which a signal to the soak alone would leave running, restarting its services)."""
+
+
+@contextlib.contextmanager
+def _stopped_by_signals():
+    def interrupt(signum, frame):
+        for handled in saved:  # a second Ctrl-C must not cut short the stopping that follows
+            signal.signal(handled, signal.SIG_IGN)
+        raise Interrupted(signal.Signals(signum).name)
+
+    saved = {signum: signal.signal(signum, interrupt) for signum in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for signum, handler in saved.items():
+            signal.signal(signum, handler)
 
 
 class Soak:

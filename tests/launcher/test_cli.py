@@ -1,8 +1,10 @@
 """``ait rig up | check`` as a user runs them: a process that starts the rig and stops it on SIGTERM."""
 
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -129,3 +131,46 @@ def test_up_calibrates_a_missing_decoder_for_the_simulated_subject_or_refuses_wi
         assert launcher.wait(timeout=60) == 1
         out.wait_for(f"the decoder's file {decoder} is missing; calibrate one with `ait calibrate --out {decoder}`")
         assert not out.matches("started") and not decoder.exists()
+
+
+def test_a_soak_stopped_by_sigterm_stops_its_rig(compose_file, tmp_path):
+    """The soak's launcher runs in a session of its own: SIGTERM to the soak must reach it too, or
+    the rig stays up, restarting its services, beside the next one."""
+    path = compose_file(yaml.safe_dump({"services": {"monitor": {"command": ["ait", "run", "monitor"]},
+                                                     "trials": {"command": ["ait", "run", "trials"]}}}))
+    config = tmp_path / "rig.yaml"
+    config.write_text("services: [monitor]\nobjects_from: none\n")  # (the soak runs its own trials)
+    url = private_url()
+    soak, out = rig("soak", "--minutes", "5", "--file", str(path), "--config", str(config), url=url)
+    try:
+        assert _wait_until(lambda: _processes_on(url, "ait run monitor"), timeout_s=60), out
+    finally:
+        assert stop(soak, timeout_s=60) == 130, out
+    left = _processes_on(url, "ait")
+    for pid in left:  # not to leave them running when this fails
+        os.kill(pid, signal.SIGKILL)
+    out.wait_for("ait rig soak: stopped by SIGTERM, and so is the rig")
+    assert not left, out
+
+
+def _processes_on(url: str, command: str) -> list[int]:
+    """The processes with ``url`` as their LCM URL whose command line holds ``command``."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            environment = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+        except OSError:
+            continue
+        if f"LCM_DEFAULT_URL={url}".encode() in environment and command in cmdline and alive(int(pid)):
+            found.append(int(pid))
+    return found
+
+
+def _wait_until(condition, timeout_s: float) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.2)
+    return True
