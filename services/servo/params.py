@@ -49,6 +49,7 @@ class ServoParams:
     # payload
     grip_contact_n: float = param(1.0, "a finger touches the held object when its pad presses this hard")
     grip_fingers: int = param(2, "the hand holds an object when this many fingers touch it")
-    max_payload_kg: float = param(2.0, "the payload read at a grasp is capped at this")
+    max_payload_kg: float = param(2.0, "the payload read while holding is capped at this")
+    payload_time_constant_s: float = param(0.25, "the weight read while holding is smoothed over this")
     # deadman
     deadman_timeout_s: float = param(0.15, "stop when no valid target came for this long")

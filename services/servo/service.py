@@ -69,7 +69,7 @@ class Servo(Service):
         self.target_us = 0
         self.refusing = False
         self.sensor_force = np.zeros(3)
-        self.payload = Payload(p.grip_contact_n, p.grip_fingers, p.max_payload_kg)
+        self.payload = Payload(p.grip_contact_n, p.grip_fingers, p.max_payload_kg, p.payload_time_constant_s)
         self.arm_flange_rotation: np.ndarray | None = None  # of the measured arm, to read the F/T at a grasp
         self.q_ref: np.ndarray | None = None  # set with the goals and the velocity command by _anchor
         self.qd_command = self.goal_position = self.goal_rotation = None

@@ -5,7 +5,9 @@ import numpy as np
 import pytest
 
 from ait import msgs
+from ait.model_library import load_object
 from services.emulator.safety import ACTIVE
+from services.emulator.service import EmulatorParams
 from services.servo.params import ServoParams
 from services.servo.task_space import rotation_error
 from tests.services.servo.conftest import DESCRIPTION, Target, elbow_height, grasp, target
@@ -209,3 +211,43 @@ def test_a_target_between_two_states_is_answered_at_once_as_if_it_had_come_befor
     assert before[10].torque != before[9].torque, "the moving target changes the torques"
     for early, late in zip(before[10:], between[11:]):
         assert (early.state_utime, early.torque) == (late.state_utime, late.torque)
+
+
+def test_a_heavy_cube_is_carried_level_once_its_weight_comes_off_the_table(servo_rig):
+    """The 10 cm ARAT cube (0.65 kg): closed on while the table carries it, its 6.4 N comes onto the
+    hand in the lift. Payload read only at the closing (none), it sank the arm through the
+    compliance until the cube dragged on the table; now it is payload, and the carry stays level."""
+    rig = servo_rig(emulator=EmulatorParams(scene="empty", start_pose="neutral"))
+    cube = load_object("cube_100mm")
+    grasp_pose = next(g for g in cube.grasps if g.name == "top_90")
+    centre = np.array([0.5, 0.0, 0.05])
+    request = msgs.sim_control_t()
+    request.op, request.request_id, request.name, request.type = request.OP_SPAWN, 1, "cube", "cube_100mm"
+    request.position, request.orientation = list(centre), [0.0, 0.0, 0.0, 1.0]
+    rig.sim.publish("SIM_CONTROL", request)
+    rig.sim.run_for(0.01)
+    assert rig.last("SIM_EVENT").accepted
+    at_grasp = centre + grasp_pose.position_m
+
+    def pose(position, hand_mode):
+        msg = target(translation=Target.TARGET_POSE, rotation=Target.TARGET_POSE, position=position,
+                     orientation=grasp_pose.orientation, hand_mode=hand_mode)
+        preshape = grasp_pose.preshape
+        msg.hand_preset = [preshape.f1_rad, preshape.f2_rad, preshape.f3_rad, preshape.spread_rad]
+        msg.squeeze = grasp_pose.squeeze
+        return msg
+
+    rig.drive(lambda t: pose(at_grasp + [0.0, 0.0, 0.1], Target.HAND_PRESET), 3.0)
+    rig.drive(lambda t: pose(at_grasp, Target.HAND_PRESET), 3.0)
+    rig.drive(lambda t: pose(at_grasp, Target.HAND_SQUEEZE), 2.0)
+    lifted = at_grasp + [0.0, 0.0, 0.15]
+    rig.drive(lambda t: pose(lifted, Target.HAND_SQUEEZE), 3.0)
+    # its weight, and a little of the lift's acceleration: well within the compliance's deadband
+    assert cube.mass_kg * 0.95 < rig.servo.payload.mass_kg < cube.mass_kg * 1.25, "its weight is payload"
+    heights = []
+    for _ in range(4):  # carried 30 cm across, its height looked at every half second
+        rig.drive(lambda t: pose(lifted + [0.0, -0.3, 0.0], Target.HAND_SQUEEZE), 0.5)
+        heights.append(grasp(rig.last())[2, 3])
+    cube_now = rig.rig.truth("cube")
+    assert cube_now.touching_hand and not cube_now.touching_table, "still held"
+    np.testing.assert_allclose(heights, lifted[2], atol=0.02, err_msg="carried level")
