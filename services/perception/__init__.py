@@ -9,3 +9,10 @@ one frame, timed); ``tracking`` follows the detections across frames and ``occlu
 frame could have shown a tracked object. ``service`` is the ``perception`` service that joins them
 on the bus.
 """
+
+import open3d as o3d
+
+# open3d splits RANSAC's draws and ICP's sums over threads and joins them in the order the threads
+# finish: the same frame gave slightly different planes and poses from run to run, and lockstep runs
+# with vision diverged within seconds. On one thread every frame's result is the same each time.
+o3d.utility.set_max_threads(1)

@@ -23,6 +23,7 @@ from ait.runtime.params import param
 from services.perception.cloud import BadFrame
 
 SEEN_POINTS = 10_000  # about as many of a frame's points tell whether it shows the known table
+RANSAC_SEED = 0  # open3d's draws start from it on every call: the same frame, the same table
 
 
 @dataclass(frozen=True)
@@ -54,6 +55,7 @@ def find_table(points_m: np.ndarray, params: PlaneParams = PlaneParams()) -> Pla
     cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points_m)).voxel_down_sample(params.voxel_m)
     if len(cloud.points) < 3:
         raise BadFrame(f"too few points ({len(cloud.points)} voxels) to find the table")
+    o3d.utility.random.seed(RANSAC_SEED)
     _, inliers = cloud.segment_plane(params.inlier_m, 3, params.iterations)
     plane = _fitted(np.asarray(cloud.points)[inliers])
     tilt = np.arccos(np.clip(plane.normal[2], -1.0, 1.0))

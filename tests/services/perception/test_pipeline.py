@@ -75,3 +75,14 @@ def test_an_object_of_no_known_type_is_unknown_not_forced_to_one(camera, robot_f
     assert [d.type for d in result.detections] == ["cube_75mm"]
     [unknown] = result.unknown
     assert unknown.centre_m[:2] == pytest.approx([0.5, -0.15], abs=0.01)
+
+
+def test_a_frame_gives_the_same_objects_bit_for_bit_every_time(camera, robot_filter):
+    """open3d's RANSAC and ICP, on several threads, joined the threads' results in the order they
+    finished: the same frame gave another plane and other poses now and then, and lockstep runs
+    with vision diverged. A frame's result must be a function of the frame."""
+    frame = camera.frame([TABLE, cube("cube0", 0.5, 0.05), cube("cube1", 0.45, -0.1)], noise=True)
+    results = {tuple((d.type, np.asarray(d.position_m).tobytes(), np.asarray(d.orientation_xyzw).tobytes(), d.score)
+                     for d in perceive(frame, joint_angles(), robot_filter, ticks()).detections)
+               for _ in range(12)}
+    assert len(results) == 1
