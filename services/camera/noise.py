@@ -35,18 +35,27 @@ class DepthNoise:
 
 def noisy_depth(depth_m: np.ndarray, noise: DepthNoise, rng: np.random.Generator) -> np.ndarray:
     """What the sensor reports for a perfect depth image; 0 where it reports nothing."""
-    # in place, in the order of depth + normal * sigma * depth ** 2: the same values, fewer arrays
-    depth = rng.standard_normal(size=depth_m.shape)  # normal()'s draws, without its scaling (by 1, around 0)
-    depth *= noise.sigma_per_m2
-    depth *= np.square(depth_m)
-    depth += depth_m
     lost = (depth_m < noise.min_range_m) | (depth_m > noise.max_range_m)
     lost |= _edges(depth_m, noise.edge_jump_m)
-    lost |= rng.random(depth_m.shape) < noise.dropout
+    lost.flat[_dropouts(lost.size, noise.dropout, rng)] = True
+    read = ~lost
+    exact_m = depth_m[read]  # noise only where the sensor reads: often a third of the picture is empty
+    # in place, in the order of depth + normal * sigma * depth ** 2, in float32: depth to half a
+    # micrometre at 4 m, and normals drawn faster than float64's
+    depth = rng.standard_normal(size=exact_m.shape, dtype=np.float32)
+    depth *= noise.sigma_per_m2
+    depth *= np.square(exact_m, dtype=np.float32)
+    depth += exact_m
     np.maximum(depth, noise.min_range_m, out=depth)
-    depth = noise.quantised(depth)
-    depth[lost] = 0.0
-    return depth
+    reported = np.zeros(depth_m.shape, np.float32)
+    reported[read] = noise.quantised(depth)
+    return reported
+
+
+def _dropouts(pixels: int, fraction: float, rng: np.random.Generator) -> np.ndarray:
+    """The flat indices of the pixels lost at random, each with probability ``fraction``: how many
+    (binomial) and then which (all sets of that many alike), rather than a uniform draw per pixel."""
+    return rng.choice(pixels, rng.binomial(pixels, fraction), replace=False)
 
 
 def _edges(depth_m: np.ndarray, jump_m: float) -> np.ndarray:

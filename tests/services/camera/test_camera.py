@@ -65,6 +65,13 @@ def interior(mask: np.ndarray) -> np.ndarray:
     return inner
 
 
+def noise_bound_m(depth_m: np.ndarray, frame) -> np.ndarray:
+    """How far from the truth the sensor's depth can read: a disparity step, half a depth unit and
+    four standard deviations of its random error."""
+    disparity_step = NOISE.subpixel * depth_m ** 2 / (NOISE.focal_px * NOISE.baseline_m)
+    return disparity_step + frame.msg.depth_scale / 2 + 4 * NOISE.sigma_per_m2 * depth_m ** 2
+
+
 def test_the_table_is_where_the_geometry_puts_it_within_the_noise(cube_scene):
     rig, frame = cube_scene
     mirror = rig.camera.mirror
@@ -78,15 +85,15 @@ def test_the_table_is_where_the_geometry_puts_it_within_the_noise(cube_scene):
 
     read = measured > 0
     assert 1 - read.mean() < 0.02
-    disparity_step = NOISE.subpixel * expected ** 2 / (NOISE.focal_px * NOISE.baseline_m)
-    bound = disparity_step + frame.msg.depth_scale / 2 + 4 * NOISE.sigma_per_m2 * expected ** 2
+    bound = noise_bound_m(expected, frame)
     assert np.all(np.abs(measured - expected)[read] <= bound[read])
 
 
 def test_a_5cm_cube_shows_at_its_place_and_height(cube_scene):
     rig, frame = cube_scene
     cube = np.array(rig.object_at(frame, "cube_50mm").position)
-    above_table = (frame.depth_m > 0) & (frame.depth_m < frame.table_depth_m() - 0.01)
+    table_depth_m = frame.table_depth_m()
+    above_table = (frame.depth_m > 0) & (frame.depth_m < table_depth_m - noise_bound_m(table_depth_m, frame))
     points = frame.points()[above_table]
     points = points[np.all(np.abs(points[:, :2] - cube[:2]) < 0.1, axis=1) & (points[:, 2] < 0.2)]  # not the arm
     assert len(points) > 50

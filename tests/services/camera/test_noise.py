@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from services.camera.noise import DepthNoise, noisy_depth
+from services.camera.noise import DepthNoise, _dropouts, noisy_depth
 
 NOISE = DepthNoise()
 
@@ -35,3 +35,13 @@ def test_depth_edges_out_of_range_and_random_dropouts_read_zero():
     assert 0.0005 < lost < 0.005  # the 0.2 % random dropout
     flat = out[10:90, 10:40]
     assert np.abs(flat[flat > 0] - 1.0).max() < 0.01
+
+
+def test_random_dropouts_are_as_many_as_the_fraction_gives_and_distinct():
+    rng = np.random.default_rng(2)
+    assert len(_dropouts(1000, 0.0, rng)) == 0
+    assert sorted(_dropouts(1000, 1.0, rng)) == list(range(1000))
+    lost = _dropouts(1_000_000, 0.002, rng)
+    # binomial: 2000 expected, with a standard deviation of sqrt(1e6 * 0.002 * 0.998) = 44.7
+    assert abs(len(lost) - 2000) < 5 * 44.7
+    assert len(np.unique(lost)) == len(lost) and 0 <= lost.min() and lost.max() < 1_000_000
