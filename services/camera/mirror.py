@@ -13,10 +13,15 @@ each frame draws only the arm and what moves, over it, pixel by pixel by depth. 
 surface's shade depends on nothing else in the scene, so the picture is the one drawing everything
 at once would give. An object at rest still creeps by nanometres in the emulator's physics: one
 that moved by less than ``STILL_TOLERANCE`` (10 um) is shown where it was drawn.
+
+What moves is drawn only in the part of the picture it can cover (its bounding boxes projected),
+since the tiny renderer's clearing and copying of its buffers cost as much as their pixels (3 ms at
+320x240). Drawn in that window, a pixel's depth may differ from the whole picture's by a few
+micrometres and its colour by one level in a few pixels: the same rasterisation in other rounding.
 """
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -27,13 +32,16 @@ from ait.model_library import pybullet_builder as builder
 from ait.pinhole import Intrinsics
 from ait.robot.links import INNER_JOINTS, OUTER_JOINTS, SPREAD_JOINTS
 from ait.robot.pybullet_robot import load_robot
-from services.camera.optics import depth_from_buffer, opengl_projection_matrix, opengl_view_matrix
+from services.camera.optics import depth_from_buffer, image_window, opengl_projection_matrix, opengl_view_matrix
 
 # m, and per quaternion component (2e-5 rad): an object that has moved less since it was drawn is
 # still, and shown where it was. Objects at rest on the table creep by nanometres for as long as the
 # emulator runs; 10 um is under a hundredth of a pixel (2 mm at the table at 640x480) and of a depth
 # unit (1 mm).
 STILL_TOLERANCE = 1e-5
+# px: kept around the projected bounding boxes of what moves; in random poses of the arm its pixels
+# come up to the boxes' projection (at 320x240), never past it
+WINDOW_MARGIN_PX = 2
 
 
 class ObjectPose(NamedTuple):
@@ -90,8 +98,8 @@ class Mirror:
     def __init__(self, intrinsics: Intrinsics, camera2world: np.ndarray, near_m: float, far_m: float):
         self.intrinsics = intrinsics
         self.near_m, self.far_m = near_m, far_m
+        self._world2camera = np.linalg.inv(camera2world)
         self._view_matrix = opengl_view_matrix(camera2world)
-        self._projection_matrix = opengl_projection_matrix(intrinsics, near_m, far_m)
         self.client = pybullet.connect(pybullet.DIRECT)
         self.robot = load_robot(self.client)
         hand = (*SPREAD_JOINTS, *INNER_JOINTS, *OUTER_JOINTS)
@@ -161,28 +169,43 @@ class Mirror:
         background = self._robot_base + [shape for name in still for shape in self._shapes[self.bodies[name].id]]
         shows = tuple((name, self._poses[name]) for name in still)
         if self._background is None or self._background[0] != shows:
-            self._background = (shows, self._draw(hidden=moving))
-        front = self._draw(hidden=background)
+            whole = (slice(0, self.intrinsics.height), slice(0, self.intrinsics.width))
+            self._background = (shows, self._draw(moving, whole))
         behind = self._background[1]
-        nearer = front.buffer < behind.buffer
-        return Picture(np.where(nearer, front.depth_m, behind.depth_m), _rgb(np.where(nearer, front.rgba, behind.rgba)))
+        depth_m, rgba = behind.depth_m.copy(), behind.rgba.copy()
+        if window := self._window(moving):
+            front = self._draw(background, window)
+            nearer = front.buffer < behind.buffer[window]
+            np.copyto(depth_m[window], front.depth_m, where=nearer)
+            np.copyto(rgba[window], front.rgba, where=nearer)
+        return Picture(depth_m, _rgb(rgba))
 
-    def _draw(self, hidden: Sequence["_Shape"] = ()) -> _Drawing:
-        """The scene drawn without the ``hidden`` shapes (made transparent for the drawing: the tiny
-        renderer skips them)."""
+    def _window(self, shapes: Sequence["_Shape"]) -> tuple[slice, slice] | None:
+        """The part of the picture the shapes can cover: within their links' bounding boxes, which
+        hold what is drawn because the copy's bodies are seen as they collide (the same primitives)."""
+        links = {(shape.body, shape.link) for shape in shapes}
+        boxes = [pybullet.getAABB(body, link, physicsClientId=self.client) for body, link in links]
+        return image_window(np.array(boxes), self._world2camera, self.intrinsics, WINDOW_MARGIN_PX)
+
+    def _draw(self, hidden: Sequence["_Shape"], window: tuple[slice, slice]) -> _Drawing:
+        """The ``window`` (rows, columns) of the picture drawn without the ``hidden`` shapes (made
+        transparent for the drawing: the tiny renderer skips them)."""
+        rows, cols = window
+        k = self.intrinsics
+        part = replace(k, width=cols.stop - cols.start, height=rows.stop - rows.start,
+                       cx=k.cx - cols.start, cy=k.cy - rows.start)
         for shape in hidden:
             shape.recolour(self.client, (*shape.rgba[:3], 0.0))
-        k = self.intrinsics
         _, _, rgba, buffer, _ = pybullet.getCameraImage(
-            k.width, k.height, self._view_matrix, self._projection_matrix, renderer=pybullet.ER_TINY_RENDERER,
-            flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+            part.width, part.height, self._view_matrix, opengl_projection_matrix(part, self.near_m, self.far_m),
+            renderer=pybullet.ER_TINY_RENDERER, flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
         for shape in hidden:
             shape.recolour(self.client, shape.rgba)
-        buffer = np.reshape(buffer, (k.height, k.width))
+        buffer = np.reshape(buffer, (part.height, part.width))
         in_view = buffer < 1.0  # the far plane, where the buffer was cleared: nothing there
         depth_m = np.where(in_view, depth_from_buffer(buffer, self.near_m, self.far_m), 0.0)
         pixels = np.asarray(rgba, np.uint8).reshape(-1).view(np.uint32)  # each pixel's R, G, B, A in one
-        return _Drawing(buffer, depth_m, pixels.reshape(k.height, k.width))
+        return _Drawing(buffer, depth_m, pixels.reshape(part.height, part.width))
 
 
 def _rgb(rgba: np.ndarray) -> np.ndarray:

@@ -99,6 +99,18 @@ def test_where_nothing_is_in_view_the_depth_is_zero(mirror):
     assert np.all(picture.depth_m[robot] < 2.0), "the robot is within reach of the camera"
 
 
+def test_what_moves_out_of_view_is_not_drawn():
+    # the arm in front of the camera, but 70 degrees off its axis
+    aside = camera2world_from_look_at(np.array([-2.0, 0.0, 1.0]), np.array([-1.0, 3.0, 1.0]))
+    mirror = Mirror(INTRINSICS, aside, 0.1, 4.0)
+    try:
+        mirror.pose_robot(NEUTRAL_RAD, OPEN_HAND)
+        assert mirror._window(mirror._arm) is None
+        assert not mirror.render().depth_m.any()
+    finally:
+        mirror.close()
+
+
 def drawn_at_once(mirror: Mirror) -> tuple[np.ndarray, np.ndarray]:
     """Depth and colour of the mirror's scene drawn in one go, everything shown."""
     k = INTRINSICS
@@ -111,6 +123,8 @@ def drawn_at_once(mirror: Mirror) -> tuple[np.ndarray, np.ndarray]:
 
 
 def test_the_picture_drawn_over_a_background_of_what_stands_still_is_the_one_drawn_at_once(mirror):
+    """To the rounding of drawing what moves in a window of the picture: the same pixels show
+    something, at depths a few micrometres apart, and a few colours differ by a level."""
     moved = CUBE._replace(position_m=(0.45, -0.1, 0.2), orientation=QUARTER_TURN)
     frames = [[TABLE, CUBE], [TABLE, CUBE], [TABLE, CUBE], [TABLE, moved], [TABLE, moved], [TABLE], [CUBE]]
     for step, objects in enumerate(frames):
@@ -118,8 +132,10 @@ def test_the_picture_drawn_over_a_background_of_what_stands_still_is_the_one_dra
         mirror.pose_robot(np.add(NEUTRAL_RAD, 0.05 * step), HandAngles(0.1 * step, (0.3, 0.4, 0.5), (0.1, 0.1, 0.1)))
         picture = mirror.render()
         depth, rgb = drawn_at_once(mirror)
-        assert np.array_equal(picture.depth_m, depth), f"frame {step}"
-        assert np.array_equal(picture.rgb, rgb), f"frame {step}"
+        assert np.array_equal(picture.depth_m > 0, depth > 0), f"frame {step}"
+        assert np.abs(picture.depth_m - depth).max() < 1e-5, f"frame {step}"
+        colour = np.abs(picture.rgb.astype(int) - rgb)
+        assert colour.max() <= 1 and colour.any(axis=-1).sum() <= 10, f"frame {step}"
     assert (picture.depth_m > 0).any() and (depth == 0).any()
 
 

@@ -12,12 +12,15 @@ from ait.pinhole import Intrinsics
 from services.camera.optics import (
     camera2world_from_look_at,
     depth_from_buffer,
+    image_window,
     opengl_projection_matrix,
     opengl_view_matrix,
 )
 
 NEAR, FAR = 0.1, 5.0
 RADIUS = 0.01
+SMALL = Intrinsics(100, 80, 50.0, 50.0, 49.5, 39.5)
+WORLD2CAMERA = np.array([[1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1], [0, 0, 0, 1]])  # the world 1 m ahead
 
 
 def test_look_at_gives_an_optical_frame_with_rows_running_down():
@@ -65,3 +68,22 @@ def test_a_rendered_point_lands_where_the_pinhole_model_projects_it():
                                             (rows - intrinsics.cy) / intrinsics.fy, np.ones(len(rows))])
     expected = -camera2world[2, 3] / rays[2]
     np.testing.assert_allclose(depth[rows, cols], expected, rtol=2e-3)
+
+
+def test_the_window_of_boxes_holds_their_corners_pictures_with_the_margin():
+    box = [(-0.1, -0.1, 0.0), (0.1, 0.2, 1.0)]  # 1 to 2 m ahead
+    # u = 50 x / z + 49.5: 44.5 .. 54.5 at the near face; v: 34.5 .. 49.5; 2 px more each way
+    assert image_window(np.array([box]), WORLD2CAMERA, SMALL, 2) == (slice(32, 53), slice(42, 58))
+    # a box to the left, at z = 1: u = 24.5 .. 29.5, v = 39.5 .. 44.5
+    other = [(-0.5, 0.0, 0.0), (-0.4, 0.1, 0.0)]
+    assert image_window(np.array([box, other]), WORLD2CAMERA, SMALL, 0) == (slice(34, 51), slice(24, 56))
+
+
+def test_the_window_is_clipped_to_the_picture_none_outside_and_all_when_a_box_reaches_behind():
+    partly_right = [(0.5, 0.0, 0.0), (2.0, 0.1, 0.0)]  # u = 74.5 .. 149.5, v = 39.5 .. 44.5
+    assert image_window(np.array([partly_right]), WORLD2CAMERA, SMALL, 1) == (slice(38, 47), slice(73, 100))
+    beside = [(2.0, 0.0, 0.0), (3.0, 0.1, 0.0)]  # u from 149.5: out of the picture
+    assert image_window(np.array([beside]), WORLD2CAMERA, SMALL, 1) is None
+    assert image_window(np.empty((0, 2, 3)), WORLD2CAMERA, SMALL, 1) is None
+    behind = [(-0.1, -0.1, -1.5), (0.1, 0.1, 0.0)]  # from 0.5 m behind the camera
+    assert image_window(np.array([behind]), WORLD2CAMERA, SMALL, 1) == (slice(0, 80), slice(0, 100))
