@@ -6,7 +6,8 @@ import numpy as np
 from ait import msgs
 from ait.runtime import Input, Periodic, Service
 
-TRIPS = 5000
+TRIPS = 2000  # per round of the round-trip benchmark
+RESULT = "round trips (us):"  # what starts RoundTrips' log line of figures
 
 
 def _command(now: int) -> msgs.user_command_t:
@@ -18,8 +19,10 @@ def _command(now: int) -> msgs.user_command_t:
 
 class RoundTrips(Service):
     """Sends the next command as soon as the previous one is answered (by ``Ponger``, which
-    answers with the command's utime as the cause), TRIPS times, and reports the
-    round-trip percentiles (runtime-clock microseconds) in its heartbeat metrics."""
+    answers with the command's utime as the cause), TRIPS times, and logs the round-trip
+    percentiles (runtime-clock microseconds): the benchmark reads them from the log rather than
+    the heartbeat, so that no third process listens on the bus while the trips run (every
+    listener's receive thread wakes for every datagram, which slows the trips)."""
 
     name = "bench_round_trips"
     inputs = (Input("SERVO_TARGET", "on_answer"),)
@@ -44,7 +47,7 @@ class RoundTrips(Service):
             self._send(now)
         else:
             p50, p99 = np.percentile(self.trips_us, [50, 99])
-            self.ctx.metrics.update(trips=len(self.trips_us), p50_us=p50, p99_us=p99, max_us=max(self.trips_us))
+            self.ctx.log.info("%s p50 %.1f p99 %.1f max %d", RESULT, p50, p99, max(self.trips_us))
 
     def _send(self, now):
         self.sent_at = now
