@@ -42,11 +42,14 @@ class InvalidMessage(ValueError):
 
 def validate(msg) -> None:
     """Raises :class:`InvalidMessage` if ``msg`` breaks the contract of its type."""
-    try:
-        validator = _VALIDATORS[type(msg)]
-    except KeyError:
-        validator = _VALIDATORS[type(msg)] = _compiled(type(msg), _RULES.get(type(msg)))
-    validator(msg)
+    validator(type(msg))(msg)
+
+
+@functools.cache
+def validator(msg_type: type) -> Callable[[object], None]:
+    """What :func:`validate` does for messages of ``msg_type`` (structure and rule, compiled on first
+    use), for a caller that knows the type ahead (the runtime, once per channel)."""
+    return _compiled(msg_type, _RULES.get(msg_type))
 
 
 def check(condition: bool, reason: str) -> None:
@@ -58,7 +61,6 @@ def check(condition: bool, reason: str) -> None:
 
 _FLOATS = frozenset({"double", "float"})
 _PRIMITIVES = frozenset({"int8_t", "int16_t", "int32_t", "int64_t", "boolean", "byte", "string"}) | _FLOATS
-_VALIDATORS: dict[type, Callable[[object], None]] = {}  # structure and rule, compiled on first use
 
 
 @dataclass(frozen=True)

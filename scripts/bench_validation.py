@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Measures ``ait.validation.validate`` on this machine and prints us per call for every type.
+"""Measures each type's validation on this machine (``ait.validation.validator``, which the runtime
+calls for every message it receives and publishes) and prints us per call for every type.
 
 Each message is a realistic one as it arrives from the bus (encoded and decoded by the runtime's
 codecs, so fixed-size arrays are tuples where the compiled codecs make them so): the arm moving, the
@@ -17,7 +18,7 @@ import numpy as np
 
 from ait import msgs
 from ait.runtime.codecs import codec
-from ait.validation import validate
+from ait.validation import validator
 
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 TILTED = (0.0, math.sin(0.3), 0.0, math.cos(0.3))
@@ -120,16 +121,17 @@ def messages() -> dict[str, object]:
 
 
 def us_per_call(msg, repeat: int) -> float:
-    validate(msg)  # it must pass, and any per-type set-up is not timed
+    check = validator(type(msg))
+    check(msg)  # it must pass, and any per-type set-up is not timed
     number = 20_000 if len(getattr(msg, "depth", b"")) < 1000 else 2_000
-    return min(timeit.repeat(lambda: validate(msg), number=number, repeat=repeat)) / number * 1e6
+    return min(timeit.repeat(lambda: check(msg), number=number, repeat=repeat)) / number * 1e6
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=7, help="timeit repeats (the best is kept)")
     args = parser.parse_args()
-    print("us per validate() (best of repeats)")
+    print("us per validation (best of repeats)")
     for name, msg in messages().items():
         print(f"  {name:18s} {us_per_call(msg, args.repeat):6.2f}")
 

@@ -2,8 +2,13 @@
 
 The host turns the bus's raw payloads into validated messages for the service's handlers, runs its
 periodic tasks and publishes its heartbeat, counting everything that goes wrong. A runner owns the
-transport and the clock: it calls :meth:`ServiceHost.deliver` for every payload on a subscribed
-channel and fires the :attr:`ServiceHost.timers` on their deadlines.
+transport and the clock: it calls the ``deliver`` of each of the :attr:`ServiceHost.subscriptions`
+(or :meth:`ServiceHost.deliver`) for every payload on its channel and fires the
+:attr:`ServiceHost.timers` on their deadlines.
+
+A message's hop through the host is on the path of every round trip between services, so what it
+needs per channel (codec, validation, handler, timing; the type and codec of each output) is
+looked up once, when the host is made, not per message.
 """
 
 import logging
@@ -18,7 +23,7 @@ from ait.contract import channel as contract_channel
 from ait.runtime.codecs import codec
 from ait.runtime.service import Input, Service
 from ait.runtime.stats import HandlerStats, RejectCounts, TaskStats, ThrottledLog
-from ait.validation import InvalidMessage, validate
+from ait.validation import InvalidMessage, validator
 
 HEARTBEAT_CHANNEL = "HEARTBEAT"
 HEARTBEAT_PERIOD_US = 1_000_000
@@ -41,6 +46,7 @@ class Timer:
 class Subscription:
     channel: str
     queue: int
+    deliver: Callable[[bytes, int], None]  # (payload, now): ServiceHost.deliver for this channel
 
 
 class ServiceContext:
@@ -48,12 +54,10 @@ class ServiceContext:
 
     def __init__(self, host: "ServiceHost", rng: np.random.Generator, log: logging.Logger):
         self._host = host
+        self.publish = host.publish  # publish(channel, msg): the host's own, one call less per message
         self.rng = rng
         self.log = log
         self.metrics: dict[str, float] = {}
-
-    def publish(self, channel: str, msg) -> None:
-        self._host.publish(channel, msg)
 
     def set_state(self, state: int, detail: str = "") -> None:
         self._host.state, self._host.detail = state, detail
@@ -73,8 +77,7 @@ class ServiceHost:
         self._publish_bytes = publish_bytes
         self._pid = pid
         self.measures_wall_time = measure_wall_time
-        self._outputs = frozenset(service_cls.outputs)
-        self._inputs = {i.channel: (contract_channel(i.channel).type, i.handler) for i in service_cls.inputs}
+        self._outputs = {channel: _output(channel) for channel in service_cls.outputs}
         self._throttled = ThrottledLog(self.log)
         self.state, self.detail = msgs.heartbeat_t.STATE_STARTING, ""
         self.received = self.published = self.handler_errors = 0
@@ -82,8 +85,7 @@ class ServiceHost:
         self.rejects = RejectCounts()
         self.ctx = ServiceContext(self, rng, self.log)
         self.service = service_cls(params, self.ctx)
-        self._handlers = {ch: (t, getattr(self.service, h)) for ch, (t, h) in self._inputs.items()}
-        self.handler_stats = {ch: HandlerStats(h) for ch, (_, h) in self._inputs.items()}
+        self.handler_stats = {i.channel: HandlerStats(i.handler) for i in service_cls.inputs}
         periodic = [task.at_rate_of(params) for task in service_cls.periodic]
         self.task_stats = [TaskStats(p.method, p.hz) for p in periodic]
         self.timers = [
@@ -92,7 +94,9 @@ class ServiceHost:
             Timer(HEARTBEAT_CHANNEL, HEARTBEAT_PERIOD_US, lambda now, dt, lateness: self.heartbeat(now),
                   TaskStats(HEARTBEAT_CHANNEL, 1e6 / HEARTBEAT_PERIOD_US)),
         ]
-        self.subscriptions = [Subscription(i.channel, _queue_length(i)) for i in service_cls.inputs]
+        self.subscriptions = [Subscription(i.channel, _queue_length(i), self._deliverer(i))
+                              for i in service_cls.inputs]
+        self._deliverers = {sub.channel: sub.deliver for sub in self.subscriptions}
         self._started_us = self._last_heartbeat_us = None
         self._last_cpu_s = time.process_time()
 
@@ -116,21 +120,7 @@ class ServiceHost:
 
     def deliver(self, channel: str, data: bytes, now: int) -> None:
         """Decode, validate and hand one payload to its handler; a bad one is dropped and counted."""
-        self.received += 1
-        msg_type, handler = self._handlers[channel]
-        if data[:8] != msg_type._get_packed_fingerprint():
-            return self._reject(channel, "wrong fingerprint", now)
-        msg = _decode_whole(msg_type, data)
-        if msg is None:
-            return self._reject(channel, "truncated or malformed", now)
-        try:
-            validate(msg)
-        except InvalidMessage as exc:
-            return self._reject(channel, exc.reason, now)
-        started = time.perf_counter() if self.measures_wall_time else 0.0
-        self._guarded(("handler", channel), now, handler, msg, now)
-        if self.measures_wall_time:
-            self.handler_stats[channel].duration_s.append(time.perf_counter() - started)
+        self._deliverers[channel](data, now)
 
     def heartbeat(self, now: int) -> None:
         interval_s = (now - self._last_heartbeat_us) / 1e6
@@ -168,13 +158,15 @@ class ServiceHost:
     # --- used by the service through its context ---------------------------------------------
 
     def publish(self, channel: str, msg) -> None:
-        if channel not in self._outputs:
-            raise ValueError(f"{self.name} publishes on {channel!r}, which it does not declare in outputs")
-        expected = contract_channel(channel).type
+        try:
+            expected, check, encode = self._outputs[channel]
+        except KeyError:
+            raise ValueError(f"{self.name} publishes on {channel!r}, which it does not declare in outputs") from None
         if type(msg) is not expected:
             raise TypeError(f"{channel} carries {expected.__name__}, not {type(msg).__name__}")
-        validate(msg)
-        self._send(channel, msg)
+        check(msg)
+        self._publish_bytes(channel, encode(msg))
+        self.published += 1
 
     # --- internals ------------------------------------------------------------------------------
 
@@ -189,13 +181,44 @@ class ServiceHost:
             stats.record(lateness_s, time.perf_counter() - started if self.measures_wall_time else None)
         return run
 
+    def _deliverer(self, item: Input) -> Callable[[bytes, int], None]:
+        """:meth:`deliver` for one input, with its codec, validation, handler and timing bound."""
+        channel, handler = item.channel, getattr(self.service, item.handler)
+        msg_type = contract_channel(channel).type
+        decode, check, fingerprint = codec(msg_type).decode, validator(msg_type), msg_type._get_packed_fingerprint()
+        timed, durations, key = self.measures_wall_time, self.handler_stats[channel].duration_s, ("handler", channel)
+        perf_counter = time.perf_counter
+
+        def deliver(data: bytes, now: int) -> None:
+            self.received += 1
+            msg = decode(data)
+            if msg is None:
+                reason = "wrong fingerprint" if data[:8] != fingerprint else "truncated or malformed"
+                return self._reject(channel, reason, now)
+            try:
+                check(msg)
+            except InvalidMessage as exc:
+                return self._reject(channel, exc.reason, now)
+            started = perf_counter() if timed else 0.0
+            try:  # _guarded, inline: one call less per message
+                handler(msg, now)
+            except Exception as exc:
+                self._raised(key, now, exc)
+            if timed:
+                durations.append(perf_counter() - started)
+
+        return deliver
+
     def _guarded(self, key: tuple, now: int, fn: Callable, *args) -> None:
         """Runs service code; an exception is counted and logged, and the service goes on."""
         try:
             fn(*args)
         except Exception as exc:
-            self.handler_errors += 1
-            self._throttled.warning(key, now, f"{self.name}: {' '.join(key)} raised {exc!r}", exc_info=True)
+            self._raised(key, now, exc)
+
+    def _raised(self, key: tuple, now: int, exc: Exception) -> None:
+        self.handler_errors += 1
+        self._throttled.warning(key, now, f"{self.name}: {' '.join(key)} raised {exc!r}", exc_info=True)
 
     def _reject(self, channel: str, reason: str, now: int) -> None:
         self.rejects[channel, reason] += 1
@@ -210,9 +233,10 @@ class ServiceHost:
         return self.state, self.detail
 
 
-def _decode_whole(msg_type: type, data: bytes):
-    """The message ``data`` encodes, or None unless it is one whole message of ``msg_type``."""
-    return codec(msg_type).decode(data)
+def _output(channel: str) -> tuple[type, Callable[[object], None], Callable[[object], bytes]]:
+    """(type, validation, encoder) of what an output channel carries."""
+    msg_type = contract_channel(channel).type
+    return msg_type, validator(msg_type), codec(msg_type).encode
 
 
 def _queue_length(item: Input) -> int:

@@ -68,7 +68,7 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     scheduling = (raise_priority(service_cls.realtime_priority) if service_cls.realtime_priority
                   else lower_priority() if service_cls.background else None)
     for sub in host.subscriptions:
-        lc.subscribe(sub.channel, lambda channel, data: host.deliver(channel, data, wall_utime())
+        lc.subscribe(sub.channel, lambda channel, data, deliver=sub.deliver: deliver(data, wall_utime())
                      ).set_queue_capacity(sub.queue)
     stop = _StopOnSignal()
     host.start(wall_utime())

@@ -4,6 +4,7 @@ import numpy as np
 
 from ait import msgs
 from ait.runtime import Lockstep
+from ait.runtime.codecs import codec
 from tests.fixtures.services import StrictReceiver, user_command
 
 
@@ -104,11 +105,10 @@ def test_reject_logging_is_throttled_to_one_line_per_channel_and_reason_per_seco
 
 
 def test_a_payload_is_whole_only_when_it_ends_exactly_where_its_encoding_does():
-    from ait.runtime.host import _decode_whole
-
+    decode = codec(msgs.user_command_t).decode
     whole = user_command(7, vx=0.1, source="decoder").encode()
-    assert _decode_whole(msgs.user_command_t, whole).source == "decoder"
-    assert _decode_whole(msgs.user_command_t, whole[:-1]) is None  # cut inside the last string
-    assert _decode_whole(msgs.user_command_t, whole[:-8]) is None
-    assert _decode_whole(msgs.user_command_t, whole + b"\0") is None  # trailing bytes
-    assert _decode_whole(msgs.user_command_t, whole[:20]) is None  # cut inside a fixed field
+    assert decode(whole).source == "decoder"
+    assert decode(whole[:-1]) is None  # cut inside the last string
+    assert decode(whole[:-8]) is None
+    assert decode(whole + b"\0") is None  # trailing bytes
+    assert decode(whole[:20]) is None  # cut inside a fixed field
