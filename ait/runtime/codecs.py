@@ -61,7 +61,9 @@ def _generated(msg_type: type) -> Codec:
 
 
 def _compiled(msg_type: type) -> Codec:
-    """Writes the type's encode and decode as lcm-gen would with one struct per run, and compiles them."""
+    """Writes the type's encode and decode as lcm-gen would with one struct per run, and compiles them.
+    They pack and unpack plain values, an array element by element, rather than slices and starred
+    arguments, which cost twice as much; an array too short fails with struct's error, as lcm-gen's."""
     env = {"FINGERPRINT": msg_type._get_packed_fingerprint(), "NUL": b"\0", "T": msg_type,
            "new": object.__new__, "error": struct.error}
     encode, parts, decode = [], ["FINGERPRINT"], []
@@ -69,24 +71,37 @@ def _compiled(msg_type: type) -> Codec:
         layout = struct.Struct(">" + "".join(f"{'' if size is None else size}{_CODES[t]}" for _, t, size in fixed)
                                + ("I" if string else ""))
         env[f"pack{i}"], env[f"unpack{i}"] = layout.pack, layout.unpack_from
-        args = [f"msg.{name}" if size is None else f"*msg.{name}[:{size}]" for name, _, size in fixed]
-        decode.append(f"v = unpack{i}(data, at)")
-        k = 0
+        args, targets, assigns = [], [], []  # what is packed; what the unpacking sets, and then
         for name, typename, size in fixed:
-            value = f"v[{k}]" if size is None else f"v[{k}:{k + size}]"
+            if size is None:
+                args.append(f"msg.{name}")
+                if typename == "boolean":
+                    targets.append(f"x{i}_{len(targets)}")
+                    assigns.append(f"msg.{name} = bool({targets[-1]})")
+                else:
+                    targets.append(f"msg.{name}")
+                continue
+            encode.append(f"a_{name} = msg.{name}")
+            args += [f"a_{name}[{j}]" for j in range(size)]
+            items = [f"x{i}_{len(targets) + j}" for j in range(size)]
+            targets += items
             if typename == "boolean":
-                value = f"bool({value})" if size is None else f"[bool(x) for x in {value}]"
-            decode.append(f"msg.{name} = {value}")
-            k += 1 if size is None else size
-        decode.append(f"at += {layout.size}")
+                assigns.append(f"msg.{name} = [{', '.join(f'bool({x})' for x in items)}]")
+            else:
+                assigns.append(f"msg.{name} = ({', '.join(items)},)")
         if string:
             encode.append(f"s{i} = msg.{string}.encode('utf-8')")
             args.append(f"len(s{i}) + 1")
-            decode += [f"end = at + v[{k}]", f"msg.{string} = data[at:end - 1].decode('utf-8', 'replace')",
+            targets.append(f"n{i}")
+        decode += [f"{', '.join(targets)}, = unpack{i}(data, at)", *assigns, f"at += {layout.size}"]
+        if string:
+            decode += [f"end = at + n{i}", f"msg.{string} = data[at:end - 1].decode('utf-8', 'replace')",
                        "at = end"]
         parts += [f"pack{i}({', '.join(args)})", *((f"s{i}", "NUL") if string else ())]
     source = "\n".join([
-        "def encode(msg):", *(f"    {line}" for line in encode), f"    return b''.join(({', '.join(parts)}))",
+        "def encode(msg):", *(f"    {line}" for line in encode), "    try:",
+        f"        return b''.join(({', '.join(parts)}))", "    except IndexError:",
+        "        raise error('an array is shorter than its size') from None",
         "def decode(data):", "    if data[:8] != FINGERPRINT:", "        return None",
         "    msg = new(T)", "    at = 8", "    try:", *(f"        {line}" for line in decode),
         "    except error:", "        return None", "    return msg if at == len(data) else None", ""])
