@@ -6,8 +6,8 @@ skipped and counted as overruns rather than fired in a burst. Messages are handl
 thread, so a service never sees two calls at once: whatever has arrived is handled before each task
 runs, also when the loop is behind and its tasks run back to back (an emulator step must see the
 command that came during the last one), and as it arrives while the loop waits for a deadline.
-SIGINT and SIGTERM stop the loop at the next wake-up; the service's ``stop`` runs and a last
-heartbeat says STOPPING.
+SIGINT and SIGTERM stop the loop within one wait (5 ms at most); the service's ``stop`` runs and a
+last heartbeat says STOPPING.
 
 Once the service has started, what its process holds (modules, models, compiled code: about
 120,000 objects for the servo) is frozen out of the garbage collector, whose full collections
@@ -23,6 +23,7 @@ import select
 import signal
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,9 +36,9 @@ from ait.runtime.transport import open_lcm
 
 _PR_SET_TIMERSLACK = 29
 _TIMER_SLACK_NS = 1_000
-# Linux lets select() wake up to 0.1 % of its timeout late (1 ms for a 1 s wait): waiting in short
+# Linux lets a wait wake up to 0.1 % of its timeout late (1 ms for a 1 s wait): waiting in short
 # slices keeps every deadline within a few microseconds of its time.
-_MAX_WAIT_S = 0.005
+_MAX_WAIT_MS = 5
 # messages handled at most before a task runs: a flood on the bus delays tasks, never starves them
 _MAX_DRAINED = 100
 
@@ -79,16 +80,21 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     start = time.monotonic_ns()
     queue = [_Due(start, order, timer) for order, timer in enumerate(host.timers)]
     heapq.heapify(queue)
-    bus_fd = lc.fileno()
-    waiting_on = [bus_fd, stop.fd]
+    poller = select.poll()
+    poller.register(lc.fileno(), select.POLLIN)
+    # bound once: every message's hop goes through this loop
+    bus, nothing, poll, handle, clock = [lc.fileno()], [], poller.poll, lc.handle, time.monotonic_ns
     while not stop.requested:
         due = queue[0]
-        wait_s = (due.deadline_ns - time.monotonic_ns()) / 1e9
-        if wait_s > 0:
-            if bus_fd in select.select(waiting_on, [], [], min(wait_s, _MAX_WAIT_S))[0]:
-                lc.handle()  # a message is waiting: this does not block
+        wait_ns = due.deadline_ns - clock()
+        if wait_ns > 0:
+            # poll() waits at less cost than select(), but in whole ms: the last ms before a deadline
+            # is select()'s, to the us
+            if (poll(min(wait_ns // 1_000_000, _MAX_WAIT_MS)) if wait_ns >= 1_000_000
+                    else select.select(bus, nothing, nothing, wait_ns / 1e9)[0]):
+                handle()  # a message is waiting: this does not block
             continue
-        _drain(lc, bus_fd)
+        _drain(handle, poll)
         _fire(due)
         heapq.heapreplace(queue, due)
     host.stop(wall_utime())
@@ -110,12 +116,12 @@ def _watch_garbage_collection(metrics: dict[str, float]) -> None:
     gc.callbacks.append(timed)
 
 
-def _drain(lc, bus_fd: int) -> None:
+def _drain(handle: Callable[[], None], poll: Callable[[int], list]) -> None:
     """Handles the messages waiting on the bus, up to ``_MAX_DRAINED``, without blocking."""
     for _ in range(_MAX_DRAINED):
-        if not select.select([bus_fd], [], [], 0)[0]:
+        if not poll(0):
             return
-        lc.handle()  # a message is waiting: this does not block
+        handle()  # a message is waiting: this does not block
 
 
 def _fire(due: _Due) -> None:
@@ -132,13 +138,11 @@ def _fire(due: _Due) -> None:
 
 
 class _StopOnSignal:
-    """Turns SIGINT / SIGTERM into a flag, and wakes the select() through a pipe."""
+    """Turns SIGINT / SIGTERM into a flag, which the loop sees within one wait: Python runs the
+    handler when the signal interrupts the wait, then waits out the rest of it."""
 
     def __init__(self):
         self.requested = False
-        self.fd, write_fd = os.pipe()
-        os.set_blocking(write_fd, False)
-        signal.set_wakeup_fd(write_fd)
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, self._request)
 

@@ -69,6 +69,21 @@ def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overrun
     assert step.achieved_hz < 95
 
 
+def test_a_500_hz_task_runs_within_a_fraction_of_a_millisecond_of_its_deadlines():
+    """The loop waits in whole milliseconds with poll() and the last one to the microsecond with
+    select(): no wait passes a deadline by the rounding of its timeout."""
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    probe = start_service("tests.fixtures.services:RateProbe", url)
+    try:
+        assert heartbeats.wait_for(lambda hb: "rate_probe" in hb and hb["rate_probe"].uptime_s >= 2, timeout_s=15)
+        fast = heartbeats.latest["rate_probe"].tasks[0]  # a whole second's window
+    finally:
+        assert stop(probe) == 0
+    assert fast.achieved_hz > 450
+    assert fast.lateness_p50_s < 0.0003
+
+
 def test_messages_are_handled_between_tasks_that_run_back_to_back():
     """A loop that is always behind still handles every command before each step: it used to handle
     messages only while waiting for a deadline, and so never while behind."""
