@@ -12,11 +12,14 @@ two). The command is low-passed first: the decoder's noise is not a user's inten
 """
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from ait import quaternions
 from ait.runtime.params import param
+from services.assist.vectors import Vec3, dot
 
 
 def alpha_offset(alpha_min: float) -> float:
@@ -29,24 +32,26 @@ def arbitration_alpha(confidence: float, slope: float, alpha_min: float) -> floa
     return min(max(alpha, alpha_min), 1.0)
 
 
-def slerp(q0: np.ndarray, q1: np.ndarray, fraction: float) -> np.ndarray:
+def slerp(q0: Sequence[float], q1: Sequence[float], fraction: float) -> np.ndarray:
     """The unit quaternion ``fraction`` of the way from q0 to q1 along the shorter arc."""
-    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-    cos = float(np.dot(q0, q1))
+    q0, q1 = [float(v) for v in q0], [float(v) for v in q1]
+    cos = quaternions.dot(q0, q1)
     if cos < 0.0:  # q and -q are one rotation: take the shorter way
-        q1, cos = -q1, -cos
+        q1, cos = [-v for v in q1], -cos
     if cos > 1.0 - 1e-9:
-        q = q0 + fraction * (q1 - q0)
+        q = [a + fraction * (b - a) for a, b in zip(q0, q1)]
     else:
         angle = math.acos(cos)
-        q = (math.sin((1.0 - fraction) * angle) * q0 + math.sin(fraction * angle) * q1) / math.sin(angle)
-    return q / np.linalg.norm(q)
+        w0, w1, sin = math.sin((1.0 - fraction) * angle), math.sin(fraction * angle), math.sin(angle)
+        q = [(w0 * a + w1 * b) / sin for a, b in zip(q0, q1)]
+    norm = math.sqrt(quaternions.dot(q, q))
+    return np.array([v / norm for v in q])
 
 
-def blend(automated_m: np.ndarray, automated_xyzw: np.ndarray, user_m: np.ndarray, user_xyzw: np.ndarray,
+def blend(automated_m: Vec3, automated_xyzw: Sequence[float], user_m: Vec3, user_xyzw: Sequence[float],
           alpha: float) -> tuple[np.ndarray, np.ndarray]:
     """D = (1 - alpha) A + alpha U: (position (3,), orientation xyzw (4,))."""
-    position = (1.0 - alpha) * np.asarray(automated_m) + alpha * np.asarray(user_m)
+    position = np.array([(1.0 - alpha) * a + alpha * u for a, u in zip(automated_m, user_m)])
     return position, slerp(automated_xyzw, user_xyzw, alpha)
 
 
@@ -67,18 +72,18 @@ class BreakAway:
     def __init__(self, params: BreakAwayParams = BreakAwayParams()):
         self.params = params
         self.broken = False
-        self.velocity = np.zeros(3)  # the user's, low-passed
+        self.velocity = (0.0, 0.0, 0.0)  # the user's, low-passed
         self._for_s = 0.0  # how long the command has pointed toward the other state
 
-    def update(self, user_velocity: np.ndarray, assist_direction: np.ndarray, dt: float) -> bool:
+    def update(self, user_velocity: Vec3, assist_direction: Vec3, dt: float) -> bool:
         p = self.params
         decay = math.exp(-dt / p.time_constant_s)
-        self.velocity = decay * self.velocity + (1.0 - decay) * np.asarray(user_velocity, dtype=float)
-        reach = np.linalg.norm(assist_direction)
+        self.velocity = tuple(decay * v + (1.0 - decay) * float(u) for v, u in zip(self.velocity, user_velocity))
+        reach = math.sqrt(dot(assist_direction, assist_direction))
         if reach == 0.0:
             return self.broken
-        along = float(np.dot(self.velocity, assist_direction)) / reach
-        speed = float(np.linalg.norm(self.velocity))
+        along = dot(self.velocity, assist_direction) / reach
+        speed = math.sqrt(dot(self.velocity, self.velocity))
         leaving = (speed >= p.min_speed_m_s and along > p.agree_cos * speed) if self.broken else -along > p.oppose_m_s
         self._for_s = self._for_s + dt if leaving else 0.0
         if self._for_s >= (p.rejoin_s if self.broken else p.hold_s) - 1e-9:  # sums of dt round down
@@ -86,4 +91,4 @@ class BreakAway:
         return self.broken
 
     def reset(self) -> None:
-        self.broken, self.velocity, self._for_s = False, np.zeros(3), 0.0
+        self.broken, self.velocity, self._for_s = False, (0.0, 0.0, 0.0), 0.0

@@ -26,16 +26,18 @@ import numpy as np
 from ait import quaternions
 from ait.model_library.objects import Grasp
 from ait.runtime.params import param
+from services.assist.vectors import Vec3, difference, distance, dot
 
 
 @dataclass(frozen=True, eq=False)
 class Envelope:
-    """One grasp of one object, in the world frame."""
+    """One grasp of one object, in the world frame, in plain floats (tuples from
+    ``world_envelopes``): the cost of every grasp of G* is worked out every cycle."""
 
     name: str
-    grasp_m: np.ndarray  # (3,) x_G
-    launch_m: np.ndarray  # (3,) x_L
-    orientation_xyzw: np.ndarray  # (4,) R_G, grasp frame to world
+    grasp_m: Vec3  # x_G
+    launch_m: Vec3  # x_L
+    orientation_xyzw: Sequence[float]  # R_G, grasp frame to world
     half_angle_rad: float
     radius_m: float
 
@@ -47,45 +49,52 @@ class CostGains:
 
 
 def world_envelopes(grasps: Sequence[Grasp], position_m, orientation_xyzw) -> list[Envelope]:
-    """The envelopes of an object's grasps (object frame) with the object at this pose; all grasps
-    turned at once, since this runs every cycle on the goal's grasps."""
+    """The envelopes of an object's grasps (object frame) with the object at this pose; the grasps'
+    positions and launch points (``Grasp.launch_point_m``) turned all at once."""
     object2world = quaternions.to_matrix(orientation_xyzw)
     position_m = np.asarray(position_m, dtype=float)
-    at = position_m + np.array([g.position_m for g in grasps]) @ object2world.T
-    launch = position_m + np.array([g.launch_point_m for g in grasps]) @ object2world.T
-    turned = quaternions.multiply(orientation_xyzw, np.array([g.orientation for g in grasps]))
-    return [Envelope(g.name, at[i], launch[i], turned[i], g.cone.half_angle_rad, g.cone.radius_m)
-            for i, g in enumerate(grasps)]
+    frames_m = np.array([g.position_m for g in grasps])
+    launch_points_m = frames_m - np.array([g.launch_distance_m for g in grasps])[:, None] * [g.approach for g in grasps]
+    at = (position_m + frames_m @ object2world.T).tolist()
+    launch = (position_m + launch_points_m @ object2world.T).tolist()
+    return [Envelope(g.name, tuple(at[i]), tuple(launch[i]), quaternions.multiply(orientation_xyzw, g.orientation),
+                     g.cone.half_angle_rad, g.cone.radius_m) for i, g in enumerate(grasps)]
 
 
-def progress(envelope: Envelope, hand_m: np.ndarray) -> float:
+def progress(envelope: Envelope, hand_m: Vec3) -> float:
     """t: the hand's position projected on the approach, 1 at the launch point, 0 at the grasp."""
-    axis = envelope.launch_m - envelope.grasp_m
-    return float(np.dot(hand_m - envelope.grasp_m, axis) / np.dot(axis, axis))
+    axis = difference(envelope.launch_m, envelope.grasp_m)
+    return dot(difference(hand_m, envelope.grasp_m), axis) / dot(axis, axis)
 
 
-def in_envelope(envelope: Envelope, hand_m: np.ndarray) -> bool:
-    t = progress(envelope, hand_m)
+def in_envelope(envelope: Envelope, hand_m: Vec3) -> bool:
+    return _inside(envelope, hand_m, progress(envelope, hand_m))
+
+
+def _inside(envelope: Envelope, hand_m: Vec3, t: float) -> bool:
+    """``in_envelope`` with the hand's progress t."""
     if t < 0.0:
-        return bool(np.linalg.norm(hand_m - envelope.grasp_m) <= envelope.radius_m)
+        return distance(hand_m, envelope.grasp_m) <= envelope.radius_m
     if t > 1.0:
         return False
-    axis = envelope.launch_m - envelope.grasp_m
-    length = math.sqrt(float(np.dot(axis, axis)))
-    off_axis = np.linalg.norm(hand_m - (envelope.grasp_m + t * axis))
-    return bool(off_axis <= envelope.radius_m + t * length * math.tan(envelope.half_angle_rad))
+    axis = difference(envelope.launch_m, envelope.grasp_m)
+    length = math.sqrt(dot(axis, axis))
+    (gx, gy, gz), (ax, ay, az) = envelope.grasp_m, axis
+    on_axis = (gx + t * ax, gy + t * ay, gz + t * az)
+    return distance(hand_m, on_axis) <= envelope.radius_m + t * length * math.tan(envelope.half_angle_rad)
 
 
-def translation_cost(envelope: Envelope, hand_m: np.ndarray) -> float:
-    return max(progress(envelope, hand_m), 0.0) if in_envelope(envelope, hand_m) else math.inf
+def translation_cost(envelope: Envelope, hand_m: Vec3) -> float:
+    t = progress(envelope, hand_m)
+    return max(t, 0.0) if _inside(envelope, hand_m, t) else math.inf
 
 
-def rotation_cost(grasp_xyzw: np.ndarray, hand_xyzw: np.ndarray) -> float:
+def rotation_cost(grasp_xyzw: Sequence[float], hand_xyzw: Sequence[float]) -> float:
     """|q_G . q_E|: cos of half the angle between the two orientations (q and -q are one rotation)."""
-    return abs(float(np.dot(grasp_xyzw, hand_xyzw)))
+    return abs(quaternions.dot(grasp_xyzw, hand_xyzw))
 
 
-def grasp_cost(envelope: Envelope, hand_m: np.ndarray, hand_xyzw: np.ndarray, feasible: bool,
+def grasp_cost(envelope: Envelope, hand_m: Vec3, hand_xyzw: Sequence[float], feasible: bool,
                gains: CostGains = CostGains()) -> float:
     if not feasible:
         return math.inf
@@ -96,7 +105,7 @@ def grasp_cost(envelope: Envelope, hand_m: np.ndarray, hand_xyzw: np.ndarray, fe
     return gains.k_t * c_tran / (gains.k_r * c_rot) if c_rot > 0.0 else math.inf
 
 
-def ranked(envelopes: Sequence[Envelope], hand_m: np.ndarray, hand_xyzw: np.ndarray, feasible: Sequence[bool],
+def ranked(envelopes: Sequence[Envelope], hand_m: Vec3, hand_xyzw: Sequence[float], feasible: Sequence[bool],
            threshold: float, gains: CostGains = CostGains()) -> list[tuple[float, Envelope]]:
     """(cost, envelope) of the grasps within the cost threshold, cheapest first: the first is A's."""
     costs = [(grasp_cost(e, hand_m, hand_xyzw, ok, gains), i) for i, (e, ok) in enumerate(zip(envelopes, feasible))]

@@ -7,21 +7,22 @@ the trajectory so far is the same for every goal, so the posterior depends on ho
 is to G than S was: a goal the hand heads for gains, one it passes by loses.
 """
 
+from collections.abc import Sequence
+
 import numpy as np
 
+from services.assist.vectors import distance
 
-def goal_posterior(start_m: np.ndarray, hand_m: np.ndarray, goals_m: np.ndarray, cost_per_m: float,
-                   prior: np.ndarray | None = None) -> np.ndarray:
-    """P(G | xi_{S->E}) over the (n, 3) goal positions; uniform prior when none is given."""
-    goals_m = np.asarray(goals_m, dtype=float).reshape(-1, 3)
-    if len(goals_m) == 0:
-        return np.zeros(0)
-    so_far = np.linalg.norm(hand_m - start_m)
-    to_go = np.linalg.norm(goals_m - hand_m, axis=1)
-    direct = np.linalg.norm(goals_m - start_m, axis=1)
-    log_p = -cost_per_m * (so_far + to_go - direct)
+
+def goal_posterior(start_m: Sequence[float], hand_m: Sequence[float], goals_m: Sequence[Sequence[float]],
+                   cost_per_m: float, prior: np.ndarray | None = None) -> np.ndarray:
+    """P(G | xi_{S->E}) over the n goal positions (3 each); uniform prior when none is given. The
+    distances are plain floats, goal by goal: on 3-vectors numpy's per-call cost was most of the work."""
+    so_far = distance(hand_m, start_m)
+    log_p = np.array([-cost_per_m * (so_far + distance(goal, hand_m) - distance(goal, start_m)) for goal in goals_m])
+    if len(log_p) == 0:
+        return log_p
     if prior is not None:
         log_p = log_p + np.log(prior)
-    log_p -= log_p.max()  # exp of the largest is 1: no overflow, no underflow of them all
-    p = np.exp(log_p)
+    p = np.exp(log_p - log_p.max())  # exp of the largest is 1: no overflow, no underflow of them all
     return p / p.sum()

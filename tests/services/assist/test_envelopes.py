@@ -82,3 +82,10 @@ def test_envelopes_follow_the_object_pose():
     # the grasp frame turns with the object: top_0's palm-down frame, yawed 90 degrees
     turned = (Rotation.from_quat(YAW_90) * Rotation.from_quat(cube.grasp("top_0").orientation)).as_quat()
     assert abs(np.dot(envelopes["top_0"].orientation_xyzw, turned)) == pytest.approx(1.0)
+
+
+def test_envelopes_launch_from_the_grasps_launch_points_to_the_bit():
+    cube = load_object("cube_50mm")
+    for envelope, grasp in zip(world_envelopes(cube.grasps, (0.0, 0.0, 0.0), IDENTITY), cube.grasps):
+        assert envelope.launch_m == grasp.launch_point_m and envelope.grasp_m == grasp.position_m
+        assert envelope.orientation_xyzw == tuple(grasp.orientation)
