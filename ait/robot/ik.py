@@ -3,15 +3,17 @@
 The assistance asks whether each grasp of each object is a pose the arm can take (the paper's
 c_kin); the goals are independent, so they iterate side by side in one batch, at about the cost of
 one. Joint limits are kept by clipping every step: a goal reached only past a limit is not reached.
+The rotation errors come from ``ait.quaternions`` and the Jacobians from ``point_jacobian``: on a few
+goals scipy's Rotation and ``np.cross`` cost most of an iteration.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
+from ait import quaternions
 from ait.robot.description import RobotDescription
-from ait.robot.kinematics import flange_pose, grasp_pose, link_frames
+from ait.robot.kinematics import flange_pose, grasp_pose, link_frames, point_jacobian
 from ait.runtime.params import param
 
 
@@ -38,14 +40,13 @@ def solve_grasp_poses(desc: RobotDescription, goals: np.ndarray, seed_rad: np.nd
         frames = link_frames(desc, q).reshape(n, -1, 4, 4)
         pose = frames[:, -1] @ grasp2flange
         position_error = goals[:, :3, 3] - pose[:, :3, 3]
-        rotation_error = Rotation.from_matrix(goals[:, :3, :3] @ pose[:, :3, :3].transpose(0, 2, 1)).as_rotvec()
+        rotation_error = np.array([quaternions.rotation_vector(quaternions.from_matrix(turn))
+                                   for turn in goals[:, :3, :3] @ pose[:, :3, :3].transpose(0, 2, 1)])
         reached = ((np.linalg.norm(position_error, axis=1) <= params.position_tolerance_m)
                    & (np.linalg.norm(rotation_error, axis=1) <= params.rotation_tolerance_rad))
         if reached.all():
             break
-        axes = frames[:, :-1, :3, 2]  # (n, 7, 3): joint j turns about z of frame j-1
-        arms = pose[:, None, :3, 3] - frames[:, :-1, :3, 3]
-        jac = np.concatenate([np.cross(axes, arms), axes], axis=2).transpose(0, 2, 1)  # (n, 6, 7)
+        jac = np.array([point_jacobian(f, p[:3, 3]) for f, p in zip(frames, pose)])  # (n, 6, 7)
         error = np.concatenate([position_error, rotation_error], axis=1)[:, :, None]
         step = (jac.transpose(0, 2, 1) @ np.linalg.solve(jac @ jac.transpose(0, 2, 1) + identity, error))[:, :, 0]
         step[reached] = 0.0

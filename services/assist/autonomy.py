@@ -11,7 +11,7 @@ gain turns D into the blended twist (1 - alpha) k (A - E) + alpha v_u when U = E
 why the look-ahead is the inverse of that gain. Without a goal, a grasp in reach or objects (stale
 or none), alpha is 1: no motion toward a phantom.
 
-c_kin is the one costly part (an IK batch, about 9 ms, for an object new or moved): ``decide`` takes
+c_kin is the one costly part (an IK batch, 2-5 ms, for an object new or moved): ``decide`` takes
 it as last checked and ``check_reach`` works out what it could not, once the command's target is out,
 so a check is one command late and never delays a target.
 """
