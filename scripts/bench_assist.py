@@ -7,12 +7,20 @@ of 8 grasps each on the table and the hand sweeping over them; p50 / p99 / max (
 The reach of an object's grasps (batched IK) is solved once per object pose: its first solve is
 reported apart, since it falls on the cycle an object is first seen or has moved.
 
-Usage: python scripts/bench_assist.py [--cycles 3000]
+That scene is still and synthetic, so its steps run warm and seldom on the full path. The second
+part runs a real lockstep ARAT block (5 cm cube, AIT, subject 1, OBJECTS from ground truth) for
+``--arat-s`` simulated seconds and reports the handler's thread CPU time and that of its decision
+(``Autonomy.decide``) alone: each command finds caches the emulator and the other services have
+used since, as in the rig.
+
+Usage: python scripts/bench_assist.py [--cycles 3000] [--arat-s 20]
 """
 
 import argparse
 import math
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -20,9 +28,12 @@ from ait import msgs
 from ait.model_library.objects import load_object
 from ait.rig.config import RigConfig
 from ait.rig.lockstep import compose
+from ait.study.runner import StudyConfig, block_rig, decoder_file
 from services import load
+from services.assist.autonomy import Autonomy
 
 Assist = load("assist")
+ARAT_OBJECT = "cube_50mm"
 N_OBJECTS = 10
 OBJECT_TYPE = "soda_can"  # 8 grasps: from every 45 degrees round it
 COMMAND_PERIOD_S = 0.02
@@ -69,7 +80,7 @@ def measure(cycles: int) -> np.ndarray:
         for i in range(cycles):
             t = i * COMMAND_PERIOD_S
             sim.publish("OBJECTS", objects(sim.now))
-            sim.publish("WAM_STATE", wam_state(sim.now, t))
+            sim.publish("ARM_STATE", wam_state(sim.now, t))
             command = msgs.user_command_t()
             command.utime, command.source = sim.now, "bench"
             command.velocity = [0.05 * math.cos(t), 0.05 * math.sin(t), -0.02]
@@ -79,9 +90,36 @@ def measure(cycles: int) -> np.ndarray:
     return np.array(TimedAssist.durations) * 1e3
 
 
+def thread_timed(owner, name: str, into: list[float]):
+    """Replaces the method ``owner.name`` by one that adds each call's thread CPU time to ``into``."""
+    method = getattr(owner, name)
+
+    def timed(*args, **kwargs):
+        started = time.thread_time()
+        try:
+            return method(*args, **kwargs)
+        finally:
+            into.append(time.thread_time() - started)
+    setattr(owner, name, timed)
+
+
+def measure_arat(duration_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Thread CPU times (ms) of ``on_command`` and of ``decide``, through a lockstep ARAT block."""
+    handler, decisions = [], []
+    thread_timed(Assist, "on_command", handler)
+    thread_timed(Autonomy, "decide", decisions)
+    config = StudyConfig("arat", 1, modes=("ait",), trials=1, objects=(ARAT_OBJECT,), time_limit_s=duration_s + 10)
+    with tempfile.TemporaryDirectory() as folder:
+        rig = block_rig(config, ARAT_OBJECT, "ait", decoder_file(config.profile, config.seed, Path(folder)))
+        with compose(rig) as sim:
+            sim.run_for(duration_s)
+    return np.array(handler) * 1e3, np.array(decisions) * 1e3
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cycles", type=int, default=3000)
+    parser.add_argument("--arat-s", type=float, default=20.0, help="simulated seconds of the ARAT block")
     args = parser.parse_args()
     durations = measure(args.cycles)
     first, steady = durations[:N_OBJECTS + 1], durations[N_OBJECTS + 1:]
@@ -90,6 +128,11 @@ def main() -> None:
     print(f"assist step, AIT, {N_OBJECTS} objects x {grasps} grasps, {len(steady)} cycles: p50 {p50:.3f} ms, "
           f"p99 {p99:.3f} ms, max {steady.max():.3f} ms (target p99 < 1 ms)")
     print(f"first cycles (reach of G*'s grasps solved once per object): max {first.max():.3f} ms")
+    handler, decisions = measure_arat(args.arat_s)
+    for what, times in (("on_command", handler), ("decide", decisions)):
+        p50, p99 = np.percentile(times, [50, 99])
+        print(f"lockstep ARAT ({ARAT_OBJECT}, AIT, {args.arat_s:g} s), {what}: {len(times)} commands, thread CPU "
+              f"p50 {p50:.3f} ms, p99 {p99:.3f} ms")
 
 
 if __name__ == "__main__":
