@@ -43,28 +43,36 @@ def to_matrix(q: Sequence[float]) -> np.ndarray:
 
 
 def from_matrix(rotation: np.ndarray) -> Quaternion:
-    """The quaternion (w >= 0) of one 3x3 rotation matrix, by the largest of the four squares
-    (Shepperd's method): well conditioned at every angle."""
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(rotation, dtype=float).tolist()
-    squares = (1 + r00 - r11 - r22, 1 - r00 + r11 - r22, 1 - r00 - r11 + r22, 1 + r00 + r11 + r22)
-    k = squares.index(max(squares))  # the first of equals
-    s = 2.0 * math.sqrt(squares[k])
+    """The quaternion (w >= 0) of one 3x3 rotation matrix, as scipy's ``Rotation.from_matrix`` to
+    the bit: from the largest of the diagonal and the trace, so well conditioned at every angle, then
+    normalised."""
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = np.asarray(rotation, dtype=float).tolist()
+    trace = m00 + m11 + m22
+    largest = (m00, m11, m22, trace)
+    k = largest.index(max(largest))  # the first of equals
     if k == 0:
-        q = (s / 4, (r01 + r10) / s, (r02 + r20) / s, (r21 - r12) / s)
+        q = (1 - trace + 2 * m00, m10 + m01, m20 + m02, m21 - m12)
     elif k == 1:
-        q = ((r01 + r10) / s, s / 4, (r12 + r21) / s, (r02 - r20) / s)
+        q = (m10 + m01, 1 - trace + 2 * m11, m21 + m12, m02 - m20)
     elif k == 2:
-        q = ((r02 + r20) / s, (r12 + r21) / s, s / 4, (r10 - r01) / s)
+        q = (m20 + m02, m21 + m12, 1 - trace + 2 * m22, m10 - m01)
     else:
-        q = ((r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s, s / 4)
-    return (-q[0], -q[1], -q[2], -q[3]) if q[3] < 0 else q
+        q = (m21 - m12, m02 - m20, m10 - m01, 1 + trace)
+    norm = math.sqrt(dot(q, q))
+    x, y, z, w = (v / norm for v in q)
+    return (-x, -y, -z, -w) if w < 0 else (x, y, z, w)
 
 
 def rotation_vector(q: Sequence[float]) -> tuple[float, float, float]:
-    """The rotation's axis times its angle (rad, 0..pi), as scipy's ``as_rotvec``; q and -q give the same."""
+    """The rotation's axis times its angle (rad, 0..pi), as scipy's ``as_rotvec`` to the bit; q and -q
+    give the same."""
     x, y, z, w = q
     if w < 0.0:
         x, y, z, w = -x, -y, -z, -w
-    sin_half = math.sqrt(x * x + y * y + z * z)
-    scale = 2.0 * math.atan2(sin_half, w) / sin_half if sin_half > 0.0 else 2.0
+    angle = 2 * math.atan2(math.sqrt(x * x + y * y + z * z), w)
+    if angle <= 1e-3:  # angle / sin(angle / 2) by its series
+        squared = angle * angle
+        scale = 2 + squared / 12 + 7 * squared * squared / 2880
+    else:
+        scale = angle / math.sin(angle / 2)
     return scale * x, scale * y, scale * z

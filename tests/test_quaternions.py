@@ -55,8 +55,10 @@ def test_rotation_vector_by_hand():
     np.testing.assert_allclose(quaternions.rotation_vector(minus), (0.0, 0.0, math.pi / 2), atol=1e-15)
 
 
-def test_rotation_vector_is_scipys():
-    for rotations in (ROTATIONS, HALF_TURNS, Rotation.from_rotvec([[1e-9, 0.0, 0.0], [0.0, 3.14159, 0.0]])):
-        for rotation in rotations:
-            np.testing.assert_allclose(quaternions.rotation_vector(rotation.as_quat()), rotation.as_rotvec(),
-                                       atol=1e-12)
+def test_from_matrix_and_rotation_vector_are_scipys_to_the_bit():
+    small = Rotation.from_rotvec(np.random.default_rng(0).normal(size=(100, 3)) * 1e-4)  # the series' side
+    for rotations in (ROTATIONS, HALF_TURNS, small):
+        for matrix in rotations.as_matrix():
+            q, scipys = quaternions.from_matrix(matrix), Rotation.from_matrix(matrix)
+            assert q == tuple(scipys.as_quat(canonical=True).tolist())
+            assert quaternions.rotation_vector(q) == tuple(scipys.as_rotvec().tolist())

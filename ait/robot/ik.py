@@ -3,8 +3,9 @@
 The assistance asks whether each grasp of each object is a pose the arm can take (the paper's
 c_kin); the goals are independent, so they iterate side by side in one batch, at about the cost of
 one. Joint limits are kept by clipping every step: a goal reached only past a limit is not reached.
-The rotation errors come from ``ait.quaternions`` and the Jacobians from ``point_jacobian``: on a few
-goals scipy's Rotation and ``np.cross`` cost most of an iteration.
+The rotation errors come from ``ait.quaternions`` (scipy's formulas, to the bit) and the Jacobians
+from ``point_jacobian`` (compiled): on a few goals scipy's Rotation and ``np.cross`` cost most of an
+iteration.
 """
 
 from dataclasses import dataclass
@@ -46,7 +47,8 @@ def solve_grasp_poses(desc: RobotDescription, goals: np.ndarray, seed_rad: np.nd
                    & (np.linalg.norm(rotation_error, axis=1) <= params.rotation_tolerance_rad))
         if reached.all():
             break
-        jac = np.array([point_jacobian(f, p[:3, 3]) for f, p in zip(frames, pose)])  # (n, 6, 7)
+        # (n, 6, 7), laid out as (n, 7, 6) transposed: the products below then round as they always have
+        jac = np.array([point_jacobian(f, p[:3, 3]).T for f, p in zip(frames, pose)]).transpose(0, 2, 1)
         error = np.concatenate([position_error, rotation_error], axis=1)[:, :, None]
         step = (jac.transpose(0, 2, 1) @ np.linalg.solve(jac @ jac.transpose(0, 2, 1) + identity, error))[:, :, 0]
         step[reached] = 0.0
