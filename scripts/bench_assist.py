@@ -17,6 +17,7 @@ Usage: python scripts/bench_assist.py [--cycles 3000] [--arat-s 20]
 """
 
 import argparse
+import dataclasses
 import math
 import tempfile
 import time
@@ -30,7 +31,6 @@ from ait.rig.config import RigConfig
 from ait.rig.lockstep import compose
 from ait.study.runner import StudyConfig, block_rig, decoder_file
 from services import load
-from services.assist.autonomy import Autonomy
 
 Assist = load("assist")
 ARAT_OBJECT = "cube_50mm"
@@ -90,30 +90,38 @@ def measure(cycles: int) -> np.ndarray:
     return np.array(TimedAssist.durations) * 1e3
 
 
-def thread_timed(owner, name: str, into: list[float]):
-    """Replaces the method ``owner.name`` by one that adds each call's thread CPU time to ``into``."""
-    method = getattr(owner, name)
+class ThreadTimedAssist(Assist):
+    """The assist service with each command's thread CPU time recorded, and its decision's."""
 
-    def timed(*args, **kwargs):
+    handler: list[float] = []
+    decisions: list[float] = []
+
+    def start(self, now):
+        super().start(now)
+        decide = self.autonomy.decide
+
+        def timed_decide(*args, **kwargs):
+            started = time.thread_time()
+            decision = decide(*args, **kwargs)
+            self.decisions.append(time.thread_time() - started)
+            return decision
+        self.autonomy.decide = timed_decide
+
+    def on_command(self, msg, now):
         started = time.thread_time()
-        try:
-            return method(*args, **kwargs)
-        finally:
-            into.append(time.thread_time() - started)
-    setattr(owner, name, timed)
+        super().on_command(msg, now)
+        self.handler.append(time.thread_time() - started)
 
 
 def measure_arat(duration_s: float) -> tuple[np.ndarray, np.ndarray]:
     """Thread CPU times (ms) of ``on_command`` and of ``decide``, through a lockstep ARAT block."""
-    handler, decisions = [], []
-    thread_timed(Assist, "on_command", handler)
-    thread_timed(Autonomy, "decide", decisions)
     config = StudyConfig("arat", 1, modes=("ait",), trials=1, objects=(ARAT_OBJECT,), time_limit_s=duration_s + 10)
     with tempfile.TemporaryDirectory() as folder:
         rig = block_rig(config, ARAT_OBJECT, "ait", decoder_file(config.profile, config.seed, Path(folder)))
-        with compose(rig) as sim:
+        timed = tuple(f"{__name__}:ThreadTimedAssist" if name == "assist" else name for name in rig.services)
+        with compose(dataclasses.replace(rig, services=timed)) as sim:
             sim.run_for(duration_s)
-    return np.array(handler) * 1e3, np.array(decisions) * 1e3
+    return np.array(ThreadTimedAssist.handler) * 1e3, np.array(ThreadTimedAssist.decisions) * 1e3
 
 
 def main() -> None:
