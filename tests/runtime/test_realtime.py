@@ -52,15 +52,20 @@ def test_a_bad_parameter_is_refused_before_the_service_starts():
     assert "ait run: --set: silence_timeout_s: expected a number, got 'soon'" in output
 
 
-def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overruns():
+def _first_task(fixture: str, name: str, after_s: float) -> msgs.task_stats_t:
+    """The figures of the service's first task over a whole second's window, once it has run ``after_s``."""
     url = private_url()
     heartbeats = Heartbeats(url)
-    sluggish = start_service("tests.fixtures.services:Sluggish", url)
+    process = start_service(f"tests.fixtures.services:{fixture}", url)
     try:
-        assert heartbeats.wait_for(lambda hb: "sluggish" in hb and hb["sluggish"].uptime_s >= 3, timeout_s=15)
-        step = heartbeats.latest["sluggish"].tasks[0]  # a whole second's window
+        assert heartbeats.wait_for(lambda hb: name in hb and hb[name].uptime_s >= after_s, timeout_s=15)
+        return heartbeats.latest[name].tasks[0]
     finally:
-        assert stop(sluggish) == 0
+        assert stop(process) == 0
+
+
+def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overruns():
+    step = _first_task("Sluggish", "sluggish", after_s=3)
     slow_runs = step.runs // 20  # or one more, as the one-second window falls
     # a 35 ms run started at D passes the deadlines D + 10 and D + 20 entirely: both are skipped,
     # not made up in a burst; D + 30 is still current and runs 5 ms late
@@ -72,14 +77,7 @@ def test_a_run_longer_than_its_period_skips_deadlines_and_counts_them_as_overrun
 def test_a_500_hz_task_runs_within_a_fraction_of_a_millisecond_of_its_deadlines():
     """The loop waits in whole milliseconds with poll() and the last one to the microsecond with
     select(): no wait passes a deadline by the rounding of its timeout."""
-    url = private_url()
-    heartbeats = Heartbeats(url)
-    probe = start_service("tests.fixtures.services:RateProbe", url)
-    try:
-        assert heartbeats.wait_for(lambda hb: "rate_probe" in hb and hb["rate_probe"].uptime_s >= 2, timeout_s=15)
-        fast = heartbeats.latest["rate_probe"].tasks[0]  # a whole second's window
-    finally:
-        assert stop(probe) == 0
+    fast = _first_task("RateProbe", "rate_probe", after_s=2)
     assert fast.achieved_hz > 450
     assert fast.lateness_p50_s < 0.0003
 
