@@ -50,11 +50,11 @@ class CostGains:
 
 def world_envelopes(grasps: Sequence[Grasp], position_m, orientation_xyzw) -> list[Envelope]:
     """The envelopes of an object's grasps (object frame) with the object at this pose; the grasps'
-    positions and launch points (``Grasp.launch_point_m``) turned all at once."""
+    positions and launch points turned all at once."""
     object2world = quaternions.to_matrix(orientation_xyzw)
     position_m = np.asarray(position_m, dtype=float)
     frames_m = np.array([g.position_m for g in grasps])
-    launch_points_m = frames_m - np.array([g.launch_distance_m for g in grasps])[:, None] * [g.approach for g in grasps]
+    launch_points_m = np.array([g.launch_point_m for g in grasps])
     at = (position_m + frames_m @ object2world.T).tolist()
     launch = (position_m + launch_points_m @ object2world.T).tolist()
     return [Envelope(g.name, tuple(at[i]), tuple(launch[i]), quaternions.multiply(orientation_xyzw, g.orientation),
