@@ -39,8 +39,10 @@ _TIMER_SLACK_NS = 1_000
 # Linux lets a wait wake up to 0.1 % of its timeout late (1 ms for a 1 s wait): waiting in short
 # slices keeps every deadline within a few microseconds of its time.
 _MAX_WAIT_MS = 5
-# messages handled at most before a task runs: a flood on the bus delays tasks, never starves them
-_MAX_DRAINED = 100
+# how long messages are handled at most before a due task runs: a flood on the bus, or a handler
+# slower than its messages come (perception's frames on a loaded machine), delays tasks (the
+# heartbeat among them) by this and one handler's run, never starves them
+_MAX_DRAIN_NS = 2_000_000
 
 
 def wall_utime() -> int:
@@ -94,7 +96,7 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
                     else select.select(bus, nothing, nothing, wait_ns / 1e9)[0]):
                 handle()  # a message is waiting: this does not block
             continue
-        _drain(handle, poll)
+        _drain(handle, poll, clock)
         _fire(due)
         heapq.heapreplace(queue, due)
     host.stop(wall_utime())
@@ -116,12 +118,13 @@ def _watch_garbage_collection(metrics: dict[str, float]) -> None:
     gc.callbacks.append(timed)
 
 
-def _drain(handle: Callable[[], None], poll: Callable[[int], list]) -> None:
-    """Handles the messages waiting on the bus, up to ``_MAX_DRAINED``, without blocking."""
-    for _ in range(_MAX_DRAINED):
-        if not poll(0):
-            return
+def _drain(handle: Callable[[], None], poll: Callable[[int], list], clock: Callable[[], int]) -> None:
+    """Handles the messages waiting on the bus, for up to ``_MAX_DRAIN_NS``, without blocking."""
+    until_ns = clock() + _MAX_DRAIN_NS
+    while poll(0):
         handle()  # a message is waiting: this does not block
+        if clock() >= until_ns:
+            return
 
 
 def _fire(due: _Due) -> None:

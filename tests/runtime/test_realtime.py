@@ -102,3 +102,23 @@ def test_messages_are_handled_between_tasks_that_run_back_to_back():
     finally:
         assert [stop(behind), stop(commander)] == [0, 0]
     assert received >= 0.9 * sent - 200, f"handled {received} of {sent} commands"
+
+
+def test_a_handler_slower_than_its_messages_still_lets_the_tasks_and_the_heartbeat_run():
+    """Before each task the loop handles what waits for a couple of ms, not whatever keeps coming: it
+    used to handle up to 100 messages, and a perception swamped by its frames lost heartbeats."""
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    swamped = start_service("tests.fixtures.services:Swamped", url)
+    commander = start_service("tests.fixtures.services:Commander", url)
+    try:
+        assert heartbeats.wait_for(lambda hb: metric(hb.get("swamped"), "commands") > 100, timeout_s=20)
+        first, heard = heartbeats.latest["swamped"], heartbeats.heard["swamped"]
+        assert heartbeats.wait_for(lambda hb: hb["swamped"].uptime_s >= first.uptime_s + 5, timeout_s=10)
+        last, beats = heartbeats.latest["swamped"], heartbeats.heard["swamped"] - heard
+    finally:
+        assert [stop(swamped), stop(commander)] == [0, 0]
+    ticks_hz = (metric(last, "ticks") - metric(first, "ticks")) / (last.uptime_s - first.uptime_s)
+    assert beats >= 5, f"{beats} heartbeats in {last.uptime_s - first.uptime_s:.1f} s"
+    assert ticks_hz > 15, f"the 20 Hz task ran at {ticks_hz:.1f} Hz"
+    assert last.tasks[0].lateness_max_s < 0.1
