@@ -7,8 +7,12 @@
 # up` (Debian's 1.29: this file keeps to what both read, hence no top-level `name:`). Without Docker,
 # `ait rig up` runs the same commands with the same environment as local processes.
 # Every service uses the host's network: LCM's UDP multicast with ttl=0 does not cross a Docker
-# bridge, and the rig's machines have none. To spread the rig over a lab's machines, give every host
-# the same URL with ttl=1:
+# bridge, and the rig's machines have none. A second rig on the same host (or network) takes an id
+# of its own, which gives it a bus of its own (port 7667 + id) that no other rig hears:
+#
+#     AIT_RIG_ID=1 scripts/containers up
+#
+# To spread the rig over a lab's machines, give every host the same URL with ttl=1:
 #
 #     LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=1' scripts/containers up
 #
@@ -18,7 +22,8 @@
 #     AIT_RIG_CONFIG=config/mine.yaml scripts/containers up
 
 x-environment: &environment
-  LCM_DEFAULT_URL: ${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
+  LCM_DEFAULT_URL: ${LCM_DEFAULT_URL:-}  # empty: the bus of rig AIT_RIG_ID
+  AIT_RIG_ID: ${AIT_RIG_ID:-0}
   AIT_RIG_CONFIG: ${AIT_RIG_CONFIG:-config/rig.yaml}
   PYTHONUNBUFFERED: "1"  # lines reach the merged output as they are written
 

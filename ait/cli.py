@@ -39,7 +39,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    return args.func(args) or 0
+    from ait.runtime.transport import LcmUnavailable  # (loaded by the parser's modules, after OpenBLAS's setting)
+
+    try:
+        return args.func(args) or 0
+    except LcmUnavailable as exc:  # no bus to run on (a bad AIT_RIG_ID, no multicast): one line, not a traceback
+        print(f"ait {args.command}: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

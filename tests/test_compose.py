@@ -14,7 +14,6 @@ import yaml
 from ait.cli import build_parser
 from ait.contract import CHANNELS
 from ait.launcher.compose import load_compose
-from ait.runtime.transport import DEFAULT_URL
 from services import NAMES, load
 
 REPO = Path(__file__).resolve().parents[1]
@@ -76,7 +75,10 @@ def test_the_lcm_url_is_defined_once_and_given_to_every_service():
     definitions = re.findall(r"^\s*-?\s*LCM_DEFAULT_URL\s*[:=]", COMPOSE_FILE.read_text(), re.MULTILINE)
     assert len(definitions) == 1
     urls = {spec.environment.get("LCM_DEFAULT_URL") for spec in load_compose(COMPOSE_FILE, {}).services.values()}
-    assert urls == {DEFAULT_URL}, "without LCM_DEFAULT_URL set, the rig's default URL"
+    assert urls == {""}, "without LCM_DEFAULT_URL set, none: each service takes its rig's bus"
+    for env, rig in (({}, "0"), ({"AIT_RIG_ID": "2"}, "2")):
+        rigs = {spec.environment.get("AIT_RIG_ID") for spec in load_compose(COMPOSE_FILE, env).services.values()}
+        assert rigs == {rig}, "every service of a rig has its id"
 
 
 def test_every_running_service_is_checked_by_its_own_heartbeat(document):

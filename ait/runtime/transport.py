@@ -1,8 +1,10 @@
 """Opening the LCM bus of the real-time rig, and saying how to fix it when it does not open.
 
 Every process of the rig reads the same ``LCM_DEFAULT_URL`` (ttl=0 on one host, ttl=1 across a
-lab's machines). A ``udpm`` URL gets a receive buffer large enough for RGB-D frames unless it names
-one: without it LCM silently drops messages of hundreds of kilobytes.
+lab's machines). Without it, the rig's id (``AIT_RIG_ID``, 0 unless set) picks the bus: rig N on
+port 7667 + N, which no other rig's process hears, so that two rigs share a host (or, with ttl=1, a
+network) without steering each other. A ``udpm`` URL gets a receive buffer large enough for RGB-D
+frames unless it names one: without it LCM silently drops messages of hundreds of kilobytes.
 """
 
 import os
@@ -12,7 +14,9 @@ from pathlib import Path
 
 import lcm
 
-DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
+RIG_ID_ENV = "AIT_RIG_ID"
+MAX_RIG_ID = 999
+_GROUP, _BASE_PORT = "239.255.76.67", 7667
 RECV_BUF_BYTES = 4 * 1024 * 1024
 MULTICAST_FIX = (
     "UDP multicast does not work on this host. Add a multicast route on loopback (as root):\n"
@@ -26,10 +30,26 @@ class LcmUnavailable(RuntimeError):
     """The bus cannot be opened or does not carry messages; the message says how to fix it."""
 
 
+def rig_id() -> int:
+    """``$AIT_RIG_ID``: 0 when unset or empty."""
+    text = os.environ.get(RIG_ID_ENV, "").strip()
+    if not text:
+        return 0
+    if not text.isdecimal() or int(text) > MAX_RIG_ID:
+        raise LcmUnavailable(f"{RIG_ID_ENV}={text!r}: expected a whole number from 0 to {MAX_RIG_ID} (each rig "
+                             f"on a host or network its own)")
+    return int(text)
+
+
+def rig_url(rig: int) -> str:
+    """The bus of rig ``rig`` when ``LCM_DEFAULT_URL`` does not name one."""
+    return f"udpm://{_GROUP}:{_BASE_PORT + rig}?ttl=0"
+
+
 def bus_url(url: str | None = None) -> str:
-    """The URL to use: ``url``, else ``$LCM_DEFAULT_URL``, else the rig's default, with a large
-    receive buffer added to ``udpm`` URLs that do not set one."""
-    url = url or os.environ.get("LCM_DEFAULT_URL") or DEFAULT_URL
+    """The URL to use: ``url``, else ``$LCM_DEFAULT_URL``, else the bus of the rig ``$AIT_RIG_ID``,
+    with a large receive buffer added to ``udpm`` URLs that do not set one."""
+    url = url or os.environ.get("LCM_DEFAULT_URL") or rig_url(rig_id())
     if url.startswith("udpm://") and "recv_buf_size=" not in url:
         url += ("&" if "?" in url else "?") + f"recv_buf_size={RECV_BUF_BYTES}"
     return url

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 from ait.runtime.scheduling import raise_priority
-from ait.runtime.transport import bus_url
+from ait.runtime.transport import bus_url, rig_id
 from ait.tools.lcm_install import native_binary
 
 LOGGER_PRIORITY = 60  # SCHED_FIFO: below the emulator's 80 and the servo's 70, above every normal process
@@ -20,7 +20,7 @@ LOGGER_PRIORITY = 60  # SCHED_FIFO: below the emulator's 80 and the servo's 70, 
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser("record", help="log every channel to DIR/rig-YYYYmmdd-HHMMSS.lcmlog "
-                                                  "with lcm-logger")
+                                                  "(rigN-... for rig AIT_RIG_ID=N) with lcm-logger")
     parser.add_argument("--dir", type=Path, default=Path("logs"),
                         help="folder of the logs, created if missing (default: logs)")
     parser.add_argument("--url", help="LCM URL (default: $LCM_DEFAULT_URL, else the rig's)")
@@ -30,8 +30,9 @@ def add_parser(subparsers) -> None:
 
 
 def record(args) -> None:
+    url, rig = bus_url(args.url), rig_id()
     args.dir.mkdir(parents=True, exist_ok=True)
-    path = args.dir / time.strftime("rig-%Y%m%d-%H%M%S.lcmlog")
+    path = args.dir / time.strftime(f"rig{rig or ''}-%Y%m%d-%H%M%S.lcmlog")
     logger = str(native_binary("lcm-logger"))
     print(f"record: {raise_priority(LOGGER_PRIORITY).describe()}", file=sys.stderr, flush=True)  # kept by exec
-    os.execv(logger, [logger, f"--lcm-url={bus_url(args.url)}", *args.logger_args, str(path)])
+    os.execv(logger, [logger, f"--lcm-url={url}", *args.logger_args, str(path)])
