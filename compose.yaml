@@ -33,7 +33,10 @@ x-service: &service
     network: host
   image: ait-rig
   network_mode: host
-  restart: unless-stopped
+  # a crashed service comes back; one that exits EXIT_CONFIG (78: a bad file or setting, said in
+  # one line) fails alike each time, and stays exited after 5 tries (Docker counts a container's
+  # restarts over its life; `ait rig up` does not restart it at all)
+  restart: on-failure:5
   environment: *environment
   volumes:
     - ./config:/rig/config:ro

@@ -8,6 +8,7 @@ PyBullet nor open3d, and its imports are plain statements that tools following i
 
 from importlib import import_module
 
+from ait.config_error import ConfigError
 from ait.runtime.service import Service
 
 # In the rig's start order, which is also the order in which lockstep breaks ties between services.
@@ -15,7 +16,7 @@ NAMES = ("emulator", "servo", "assist", "camera", "perception", "sim_objects", "
          "trials", "calibration", "monitor")
 
 
-class UnknownService(KeyError):
+class UnknownService(ConfigError):
     """A name that is neither registered nor a ``module:Class`` path."""
 
     def __str__(self) -> str:

@@ -71,6 +71,12 @@ def test_restart_policies_are_valid(document):
         assert RESTART.fullmatch(service.get("restart", "no")), f"{name}: restart: {service['restart']!r}"
 
 
+def test_a_container_that_fails_its_configuration_is_not_restarted_for_ever():
+    for name, spec in load_compose(COMPOSE_FILE, {}).services.items():
+        assert spec.restart.policy == "on-failure" and spec.restart.max_retries is not None, \
+            f"{name}: restart: a bounded on-failure policy (Docker cannot tell EXIT_CONFIG from a crash)"
+
+
 def test_the_lcm_url_is_defined_once_and_given_to_every_service():
     definitions = re.findall(r"^\s*-?\s*LCM_DEFAULT_URL\s*[:=]", COMPOSE_FILE.read_text(), re.MULTILINE)
     assert len(definitions) == 1

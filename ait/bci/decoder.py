@@ -14,13 +14,18 @@ import numpy as np
 
 from ait.bci.encoding import N_AXES, VELOCITY_SCALE
 from ait.bci.smoothing import Smoother
+from ait.config_error import ConfigError
 
 FORMAT_VERSION = 1
 _HEADER = ("kind", "format_version", "n_channels", "bin_s", "window_s", "gains")
 
 
-class DecoderFileError(ValueError):
-    """A decoder file that cannot be used; the message names the file and the reason."""
+class DecoderFileError(ConfigError):
+    """A decoder file that cannot be used; the message names the file, the reason and the fix."""
+
+    def __str__(self) -> str:
+        return (f"{super().__str__()}; calibrate one with `ait calibrate --out PATH` (`python "
+                f"scripts/make_decoder.py PATH` for a simulated subject)")
 
 
 class BadBin(ValueError):
@@ -97,7 +102,7 @@ class Decoder(ABC):
                                    f"this code reads version {FORMAT_VERSION}")
         if arrays["n_channels"] != n_channels:
             raise DecoderFileError(f"{path}: calibrated for {arrays['n_channels']} channels, "
-                                   f"but the incoming bins have {n_channels}; recalibrate")
+                                   f"but the incoming bins have {n_channels}")
         header = {key: arrays.pop(key) for key in _HEADER}
         try:
             return cls(**arrays, bin_s=header["bin_s"], window_s=header["window_s"], gains=header["gains"])

@@ -23,6 +23,7 @@ import yaml
 
 from ait.bci.population import PROFILES
 from ait.calibration.quick import write_quick_decoder
+from ait.config_error import EXIT_CONFIG
 from ait.launcher.compose import ComposeError, ServiceSpec, load_compose
 from ait.launcher.soak import ARAT_OBJECTS
 from ait.launcher.soak import soak as soak_rig
@@ -85,25 +86,25 @@ def up_command(args) -> int:
         compose = load_compose(args.file or default_compose_file())
     except ComposeError as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 1
+        return EXIT_CONFIG
     with tempfile.TemporaryDirectory(prefix="ait-rig-") as folder:
         config_path = Path(folder) / "rig.yaml"
         configured = rig_config_file(args.config, compose.project_dir) is not None or bool(args.overrides)
         if configured and not write_rig_config(args, compose.path, config_path):
-            return 1
+            return EXIT_CONFIG
         try:
             specs = compose.select(args.only, args.excluded, args.profiles,
                                    rig_services=rig_services(config_path) if configured else None)
         except ComposeError as exc:
             print(f"error: {exc}", file=sys.stderr)
-            return 1
+            return EXIT_CONFIG
         urls = {spec.environment.get("LCM_DEFAULT_URL") for spec in specs}  # None: the launcher's own
         if not all(bus_works(url) for url in urls):
             print("error: not starting the rig: its services could not talk to each other", file=sys.stderr)
             return 1
         if configured:
             if not decoder_ready(config_path, compose.project_dir, [spec.name for spec in specs]):
-                return 1
+                return EXIT_CONFIG
             specs = [with_rig_config(spec, config_path) for spec in specs]
         supervisor = Supervisor(specs, cwd=compose.project_dir, grace_s=args.grace_s)
         for signum in (signal.SIGINT, signal.SIGTERM):

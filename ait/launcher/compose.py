@@ -15,6 +15,8 @@ from pathlib import Path
 
 import yaml
 
+from ait.config_error import ConfigError
+
 RESTART_POLICIES = ("no", "always", "on-failure", "unless-stopped")
 _VARIABLE = re.compile(
     r"\$(?:(?P<escaped>\$)"
@@ -24,7 +26,7 @@ _VARIABLE = re.compile(
 )
 
 
-class ComposeError(ValueError):
+class ComposeError(ConfigError):
     """A compose file the launcher cannot use; the message names the file and the field."""
 
 

@@ -4,7 +4,10 @@ Each service gets its own process group, so a Ctrl-C in the terminal reaches onl
 which then stops them all, and whatever they started: SIGTERM to every group, a grace period,
 SIGKILL for the rest. Their output is merged into one stream, a ``name | `` prefix on every line. A service that
 exits is restarted as its ``restart:`` policy says, after a delay that doubles while it keeps
-exiting soon after starting.
+exiting soon after starting; ``on-failure:N`` allows N restarts in the rig's life, as Docker counts
+them (on-failure:2 left a container that failed after runs of 11 s exited after two). A service
+that ends with ``EXIT_CONFIG`` (a file or setting it cannot start with, which it has named) is not
+restarted whatever its policy: the next start would fail alike.
 """
 
 import os
@@ -18,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
+from ait.config_error import EXIT_CONFIG
 from ait.launcher.compose import ServiceSpec
 
 LAUNCHER_NAME = "rig"
@@ -153,6 +157,10 @@ class Supervisor:
         if ran_s >= self._backoff.reset_after_s:
             child.quick_exits = 0
         news = f"{child.spec.name} {_describe(code)} after {ran_s:.1f} s"
+        if code == EXIT_CONFIG:
+            self._log(f"{news}: a configuration error (its reason above); not restarted: fix it and start "
+                      f"{child.spec.name} again")
+            return
         if not child.spec.restart.wants_restart(code, child.restarts):
             self._log(f"{news}; not restarted (restart: {child.spec.restart.policy})")
             return

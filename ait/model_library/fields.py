@@ -13,11 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ait.config_error import ConfigError
+
 UNIT_TOLERANCE = 1e-3  # quaternions and directions are written with a few decimals
 REQUIRED = object()
 
 
-class ModelLibraryError(ValueError):
+class ModelLibraryError(ConfigError):
     """A library file that cannot be used; ``file``, ``field`` (a path like ``grasps[1].approach``)
     and ``reason`` say what to fix."""
 

@@ -17,11 +17,13 @@ from typing import NoReturn
 import numpy as np
 import yaml
 
+from ait.config_error import ConfigError
+
 DEFAULT_DESCRIPTION_PATH = Path(__file__).resolve().parents[2] / "model_library" / "robot" / "wam7_bh8.yaml"
 N_ARM_JOINTS = 7
 
 
-class RobotDescriptionError(ValueError):
+class RobotDescriptionError(ConfigError):
     """A robot description that cannot be used; the message names the file, the field and why."""
 
 

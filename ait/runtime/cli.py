@@ -11,10 +11,11 @@ import os
 import sys
 from pathlib import Path
 
+from ait.config_error import EXIT_CONFIG, ConfigError
 from ait.rig.config import CONFIG_ENV, RigConfig, rig_seed
 from ait.runtime.params import ParamError, build_params, describe, read_yaml
 from ait.runtime.transport import LcmUnavailable
-from services import NAMES, UnknownService, load
+from services import NAMES, load
 
 RUN_SET_HELP = "a parameter of the service: key=value or section.key=value (repeatable; values are YAML)"
 RIG_SET_HELP = "a parameter: service.key=value or service.section.key=value (repeatable; values are YAML)"
@@ -75,7 +76,10 @@ def _run(args) -> int:
                               service_cls.name)
         seed = args.seed if args.seed is not None else rig_seed(data, str(config_path))
         return run_realtime(service_cls, params, url=args.url, seed=seed)
-    except (ParamError, LcmUnavailable, UnknownService) as exc:
+    except ConfigError as exc:  # a bad parameter or file, before or as the service starts: no restart mends it
+        print(f"ait run: {exc}", file=sys.stderr)
+        return EXIT_CONFIG
+    except LcmUnavailable as exc:
         print(f"ait run: {exc}", file=sys.stderr)
         return 2
 

@@ -20,8 +20,10 @@ from pathlib import Path
 
 import yaml
 
+from ait.config_error import ConfigError
 
-class ParamError(ValueError):
+
+class ParamError(ConfigError):
     """A parameter that cannot be applied: where it came from, its key and why."""
 
     def __init__(self, reason: str, key: str = "", source: str = ""):

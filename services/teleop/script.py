@@ -17,6 +17,7 @@ from pathlib import Path
 
 import yaml
 
+from ait.config_error import ConfigError
 from ait.validation import MAX_USER_SPEED_M_S
 from services.teleop.mapping import Command
 
@@ -24,7 +25,7 @@ FIELDS = ("duration_s", "velocity_m_s", "grasp")
 MIN_DURATION_S = 1e-6  # the runtime's clock resolution
 
 
-class ScriptError(ValueError):
+class ScriptError(ConfigError):
     """A script that cannot be used; the message names the file, the field and the reason."""
 
     def __init__(self, file: Path | str, field: str, reason: str):

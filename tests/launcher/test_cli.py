@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from ait.config_error import EXIT_CONFIG
 from tests.fixtures.bus import REPO, ait_command, private_url, stop
 from tests.fixtures.output import Lines
 
@@ -102,7 +103,7 @@ def test_up_gives_every_service_the_rig_config_and_starts_the_services_it_names(
 def test_up_refuses_a_bad_rig_config_and_says_where(compose_file, tmp_path):
     path = compose_file(yaml.safe_dump({"services": {"loop": {"command": [sys.executable, "-c", LOOP]}}}))
     launcher, out = rig("up", "--file", str(path), "--set", "assist.hand.release_threshold=high", url=private_url())
-    assert launcher.wait(timeout=60) == 1
+    assert launcher.wait(timeout=60) == EXIT_CONFIG
     out.wait_for("error: not starting the rig: ait rig config: --set: assist.hand.release_threshold: expected a "
                  "number, got 'high'")
     assert not out.matches("started")
@@ -128,7 +129,7 @@ def test_up_calibrates_a_missing_decoder_for_the_simulated_subject_or_refuses_wi
         assert out.matches(f"no decoder at {decoder}: calibrating one on simulated subject_1"), out
         assert decoder.is_file() and decoder.with_suffix(".report.yaml").is_file()
     else:
-        assert launcher.wait(timeout=60) == 1
+        assert launcher.wait(timeout=60) == EXIT_CONFIG
         out.wait_for(f"the decoder's file {decoder} is missing; calibrate one with `ait calibrate --out {decoder}`")
         assert not out.matches("started") and not decoder.exists()
 

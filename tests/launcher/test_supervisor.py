@@ -10,6 +10,7 @@ import time
 import pytest
 import yaml
 
+from ait.config_error import EXIT_CONFIG
 from ait.launcher.compose import load_compose
 from ait.launcher.supervisor import Backoff, Supervisor, exit_status
 from tests.fixtures.output import Lines
@@ -126,6 +127,15 @@ def test_the_delay_starts_again_after_a_service_ran_for_a_while(supervise):
                     backoff=Backoff(initial_s=0.1, reset_after_s=0.3))
     rig.join()
     assert [float(m[1]) for m in rig.out.matches(r"restarting in ([\d.]+) s")] == [0.1, 0.2, 0.1]
+
+
+def test_a_configuration_error_is_not_restarted_whatever_the_policy(supervise):
+    rig = supervise({"misconfigured": {"command": python(f"raise SystemExit({EXIT_CONFIG})"), "restart": "always"}},
+                    backoff=Backoff(initial_s=0.05))
+    assert rig.join() == {"misconfigured": EXIT_CONFIG}
+    assert len(rig.out.matches("started misconfigured")) == 1
+    assert rig.out.matches(rf"misconfigured exited with code {EXIT_CONFIG} after .* s: a configuration error "
+                           r"\(its reason above\); not restarted: fix it and start misconfigured again")
 
 
 def test_stop_kills_a_service_that_ignores_sigterm_after_the_grace_period(supervise):

@@ -3,6 +3,7 @@
 import pytest
 
 from ait import msgs
+from ait.config_error import EXIT_CONFIG
 from tests.fixtures.bus import Heartbeats, metric, private_url, start_service, stop
 
 pytestmark = pytest.mark.network
@@ -48,8 +49,18 @@ def test_a_stopping_service_says_so_in_its_last_heartbeat():
 def test_a_bad_parameter_is_refused_before_the_service_starts():
     process = start_service("monitor", private_url(), "--set", "silence_timeout_s=soon")
     output, _ = process.communicate(timeout=15)
-    assert process.returncode == 2
+    assert process.returncode == EXIT_CONFIG, "a configuration error, which no restart mends"
     assert "ait run: --set: silence_timeout_s: expected a number, got 'soon'" in output
+
+
+def test_a_missing_decoder_file_ends_the_decoder_in_one_line_that_says_what_to_do(tmp_path):
+    missing = tmp_path / "subject_9.npz"
+    process = start_service("decoder", private_url(), "--set", f"decoder_path={missing}")
+    output, _ = process.communicate(timeout=30)
+    assert process.returncode == EXIT_CONFIG
+    assert "Traceback" not in output
+    [line] = [line for line in output.splitlines() if line.startswith("ait run:")]
+    assert str(missing) in line and "not a readable decoder file" in line and "ait calibrate --out PATH" in line
 
 
 def _first_task(fixture: str, name: str, after_s: float) -> msgs.task_stats_t:

@@ -9,6 +9,7 @@ import pygame
 import pytest
 
 from ait import msgs
+from ait.config_error import EXIT_CONFIG
 from ait.runtime import Lockstep, ParamError
 from services.teleop import Teleop
 from services.teleop.devices import DeviceUnavailable
@@ -98,7 +99,7 @@ def test_ait_run_says_why_it_cannot_start_without_a_gamepad_and_exits():
     result = subprocess.run([*ait_command(), "run", "teleop", "--set", "device=gamepad",
                              "--set", "joystick_index=99", "--url", "memq://"],
                             capture_output=True, text=True, timeout=30)
-    assert result.returncode == 2
+    assert result.returncode == EXIT_CONFIG
     assert "ait run: teleop: no gamepad at joystick index 99" in result.stderr
     assert "Traceback" not in result.stderr
 
