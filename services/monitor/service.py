@@ -4,13 +4,21 @@ It logs each change (a service appears, falls silent, degrades, recovers) once, 
 rig's state in its own heartbeat: DEGRADED with the list of problems, so one healthcheck on the
 monitor covers the rig. Its metric ``rig_cpu_share`` adds up the CPU share (of one core) that the
 other services' heartbeats report: the rig's load, watched from one place.
+
+It takes heartbeats only from the registered services' names (and those it is told to expect): any
+process on the bus can publish a heartbeat, and one under another name (`../../etc/passwd`) is not
+a service of the rig. Such beats are refused and counted (metric ``heartbeats_refused``), and while
+they keep coming the rig is DEGRADED with the first name refused.
 """
 
 from dataclasses import dataclass
 
 from ait import msgs
 from ait.runtime import Input, Periodic, Service, param
+from services import NAMES
 from services.monitor.health import Beat, problems
+
+UNREGISTERED = "unregistered names"  # the problem's key among the services' names
 
 
 @dataclass(frozen=True)
@@ -31,9 +39,16 @@ class Monitor(Service):
         super().__init__(params, ctx)
         self.beats: dict[str, Beat] = {}
         self.reported: dict[str, str] = {}
+        self.accepted = frozenset(NAMES) | frozenset(params.expected)
+        self.refused: tuple[int, str] | None = None  # when a beat was last refused, and the first name refused
+        ctx.metrics["heartbeats_refused"] = 0
 
     def on_heartbeat(self, msg: msgs.heartbeat_t, now: int) -> None:
         if msg.name == self.name:
+            return
+        if msg.name not in self.accepted:
+            self.ctx.metrics["heartbeats_refused"] += 1
+            self.refused = (now, self.refused[1] if self.refused else msg.name[:40])
             return
         if msg.name not in self.beats:
             self.ctx.log.info("monitor: %s is up (pid %d)", msg.name, msg.pid)
@@ -43,6 +58,9 @@ class Monitor(Service):
     def check(self, now: int, dt: float) -> None:
         found = problems(self.beats, now, self.params.silence_timeout_s)
         found.update({name: "never heard from" for name in self.params.expected if name not in self.beats})
+        if self.refused and now - self.refused[0] <= self.params.silence_timeout_s * 1e6:
+            found[UNREGISTERED] = (f"{self.ctx.metrics['heartbeats_refused']} heartbeat(s) refused, the first "
+                                   f"from {self.refused[1]!r}")
         for name in sorted(found.keys() | self.reported.keys()):
             if found.get(name) != self.reported.get(name):
                 self.ctx.log.warning("monitor: %s %s", name, found.get(name, "is fine again"))

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from ait.contract import CHANNELS
-from services import NAMES, load
+from services import NAMES, UnknownService, load
 
 SERVICES_DIR = Path(__file__).resolve().parents[2] / "services"
 FORBIDDEN_IMPORTS = {"lcm", "time", "datetime"}
@@ -28,7 +28,7 @@ def test_every_service_folder_is_registered():
 
 
 def test_an_unknown_service_name_lists_the_known_ones():
-    with pytest.raises(KeyError, match="unknown service 'nope'; known: .*monitor"):
+    with pytest.raises(UnknownService, match="unknown service 'nope'; known: .*monitor"):
         load("nope")
 
 

@@ -74,3 +74,20 @@ def test_the_rigs_cpu_share_adds_up_what_the_services_that_are_heard_report():
         assert monitor.ctx.metrics["rig_cpu_share"] == 0.375
         sim.run_for(2.0)
         assert monitor.ctx.metrics["rig_cpu_share"] == 0.0, "silent services count for nothing"
+
+
+def test_heartbeats_under_names_not_in_the_registry_are_refused_and_reported_while_they_come():
+    with Lockstep() as sim:
+        monitor = sim.add(Monitor, MonitorParams(silence_timeout_s=1.5))
+        states = _monitor_state(sim)
+        sim.start()
+        for name in ("../../etc/passwd", "servo", "x" * 5000):
+            beat = msgs.heartbeat_t()
+            beat.name, beat.state = name, RUNNING
+            sim.publish("HEARTBEAT", beat)
+        sim.run_for(1.0)
+        assert set(monitor.beats) == {"servo"}, "only the registered name is a service of the rig"
+        assert monitor.ctx.metrics["heartbeats_refused"] == 2
+        assert states[-1] == (DEGRADED, "unregistered names 2 heartbeat(s) refused, the first from '../../etc/passwd'")
+        sim.run_for(2.0)
+        assert states[-1] == (DEGRADED, "servo silent for 2.0 s"), "the refusals are forgotten once they stop"
