@@ -18,8 +18,8 @@ from tests.fixtures.bus import REPO, ait_command
 pytestmark = [pytest.mark.network, pytest.mark.slow]
 
 # the ground-truth stand-in rig without the user (whose decoder both would make at once on a fresh
-# clone): the arm's loop, the assist, the objects and the monitor
-SERVICES = {"emulator", "servo", "assist", "sim_objects", "monitor"}
+# clone) and the assist, so that two fit on two cores: the arm's loop, the objects and the monitor
+SERVICES = {"emulator", "servo", "sim_objects", "monitor"}
 WINDOW_S = 8.0
 
 
@@ -29,6 +29,7 @@ class BusWatch:
     def __init__(self, rig: int):
         self.lc = lcm.LCM(rig_url(rig))
         self.pids: defaultdict[str, set[int]] = defaultdict(set)
+        self.emulator: msgs.heartbeat_t | None = None
         self.counts: Counter[str] = Counter()
         self.lc.subscribe("HEARTBEAT", self._on_heartbeat)
         self.lc.subscribe("WAM_STATE", lambda channel, data: self.counts.update([channel]))
@@ -37,6 +38,8 @@ class BusWatch:
         beat = msgs.heartbeat_t.decode(data)
         if beat.state == msgs.heartbeat_t.STATE_RUNNING:
             self.pids[beat.name].add(beat.pid)
+        if beat.name == "emulator":
+            self.emulator = beat
 
 
 def handle_for(watches: list[BusWatch], seconds: float, until=lambda: False) -> None:
@@ -71,6 +74,7 @@ def test_two_rigs_side_by_side_do_not_hear_each_other(tmp_path):
         assert all(s == {launcher.pid} for s in sessions.values()), \
             f"every heartbeat on a rig's bus comes from that rig's processes: {sessions}"
         assert all(len(pids) == 1 for pids in watch.pids.values()), "one process per service"
-        hz = watch.counts["WAM_STATE"] / WINDOW_S
-        assert 400 < hz < 600, f"one emulator's WAM_STATE on each bus, not two: {hz:.0f} Hz"
+        hz, steps_hz = watch.counts["WAM_STATE"] / WINDOW_S, watch.emulator.tasks[0].achieved_hz
+        assert 0.8 * steps_hz < hz < 1.2 * steps_hz, \
+            f"the bus carries its own emulator's WAM_STATE, {steps_hz:.0f} Hz, no more: {hz:.0f} Hz"
     assert codes == [0, 0]
