@@ -17,6 +17,7 @@ rather than through the helpers, a call each.
 
 import functools
 import math
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -30,6 +31,16 @@ INNER_LINK_MAX_RAD = 2.443
 SPREAD_MAX_RAD = math.pi
 ANGLE_TOLERANCE_RAD = 0.1  # measured angles may overshoot their range slightly
 QUATERNION_NORM_TOLERANCE = 1e-3
+# The arm's 500 Hz types: ten times the hardware's figures (the robot description), or past any
+# joint's range. Beyond them a reading or a command is absurd (1e308 rad, 1e12 N m), not something to
+# compute with: the servo's torques from such a state were not finite.
+MAX_JOINT_ANGLE_RAD = 2 * math.pi  # every WAM joint's range (J5: -4.76..1.24 rad) lies within
+MAX_JOINT_SPEED_RAD_S = 25.0  # the fastest joints' limit, 2.5 rad/s
+MAX_JOINT_TORQUE_N_M = 600.0  # the strongest motor's, J2's 60 N m
+MAX_WRIST_FORCE_N = 2000.0  # per axis
+MAX_WRIST_TORQUE_N_M = 200.0  # per axis
+MAX_STRING_CHARS = 4096  # any string field (a heartbeat's detail lists every service's problem)
+SERVICE_NAME = re.compile(r"[a-z][a-z0-9_]{0,39}")  # what a service's name looks like (services.NAMES)
 
 
 class InvalidMessage(ValueError):
@@ -68,6 +79,8 @@ class _Structure:
     """What the structural check looks at in one type, worked out once per type."""
 
     sized: tuple[tuple[str, str], ...]  # (array, its size field)
+    strings: tuple[str, ...]
+    string_arrays: tuple[str, ...]
     floats: tuple[str, ...]
     float_arrays: tuple[str, ...]
     nested: tuple[str, ...]
@@ -75,16 +88,17 @@ class _Structure:
 
 
 def _structure(msg_type: type) -> _Structure:
-    sized, floats, float_arrays, nested, nested_arrays = [], [], [], [], []
+    sized, strings, string_arrays, floats, float_arrays, nested, nested_arrays = [], [], [], [], [], [], []
     for name, typename, dims in zip(msg_type.__slots__, msg_type.__typenames__, msg_type.__dimensions__):
-        is_float, is_struct = typename in _FLOATS, typename not in _PRIMITIVES
+        is_float, is_string, is_struct = typename in _FLOATS, typename == "string", typename not in _PRIMITIVES
         if dims is None:
-            (floats if is_float else nested if is_struct else []).append(name)
+            (floats if is_float else strings if is_string else nested if is_struct else []).append(name)
             continue
         if isinstance(dims[0], str):
             sized.append((name, dims[0]))
-        (float_arrays if is_float else nested_arrays if is_struct else []).append(name)
-    return _Structure(tuple(sized), tuple(floats), tuple(float_arrays), tuple(nested), tuple(nested_arrays))
+        (float_arrays if is_float else string_arrays if is_string else nested_arrays if is_struct else []).append(name)
+    return _Structure(tuple(sized), tuple(strings), tuple(string_arrays), tuple(floats), tuple(float_arrays),
+                      tuple(nested), tuple(nested_arrays))
 
 
 @functools.cache
@@ -95,13 +109,19 @@ def _structure_check(msg_type: type) -> Callable[[object], None]:
 
 def _compiled(msg_type: type, rule: Callable | None) -> Callable[[object], None]:
     """Writes the type's structural check, then a call of its rule, and compiles them. In order: array
-    lengths, floats, float arrays, nested messages, arrays of them (the first failure's reason)."""
+    lengths, string lengths, floats, float arrays, nested messages, arrays of them (the first
+    failure's reason)."""
     plan = _structure(msg_type)
     env = {"InvalidMessage": InvalidMessage, "isfinite": math.isfinite, "fsum": math.fsum,
            "structure": _structure_check, "rule": rule}
     body = []
     for name, size in plan.sized:
         body += [f"if len(msg.{name}) != msg.{size}:", f"    raise InvalidMessage({f'length of {name}'!r})"]
+    for name in plan.strings:
+        body += [f"if len(msg.{name}) > {MAX_STRING_CHARS}:", f"    raise InvalidMessage({f'{name} too long'!r})"]
+    for name in plan.string_arrays:
+        body += [f"if msg.{name} and max(map(len, msg.{name})) > {MAX_STRING_CHARS}:",
+                 f"    raise InvalidMessage({f'{name} too long'!r})"]
     # plain floats added (fsum gives them): no numpy arithmetic on a service's numpy scalars
     terms = [f"fsum(msg.{name})" for name in plan.float_arrays]
     if plan.floats:
@@ -182,6 +202,27 @@ _SPREAD_LOW, _SPREAD_HIGH = -ANGLE_TOLERANCE_RAD, SPREAD_MAX_RAD + ANGLE_TOLERAN
 def _wam_state(m: msgs.wam_state_t) -> None:
     if m.safety not in _SAFETY:
         raise InvalidMessage("unknown safety")
+    q, qd, tau = m.position, m.velocity, m.torque
+    if len(q) and not (-MAX_JOINT_ANGLE_RAD <= min(q) and max(q) <= MAX_JOINT_ANGLE_RAD):
+        raise InvalidMessage("position out of range")
+    if len(qd) and not (-MAX_JOINT_SPEED_RAD_S <= min(qd) and max(qd) <= MAX_JOINT_SPEED_RAD_S):
+        raise InvalidMessage("velocity out of range")
+    if len(tau) and not (-MAX_JOINT_TORQUE_N_M <= min(tau) and max(tau) <= MAX_JOINT_TORQUE_N_M):
+        raise InvalidMessage("torque out of range")
+
+
+def _wam_command(m: msgs.wam_command_t) -> None:
+    tau = m.torque
+    if len(tau) and not (-MAX_JOINT_TORQUE_N_M <= min(tau) and max(tau) <= MAX_JOINT_TORQUE_N_M):
+        raise InvalidMessage("torque out of range")
+
+
+def _wam_ft(m: msgs.wam_ft_t) -> None:
+    force, torque = m.force, m.torque
+    if len(force) and not (-MAX_WRIST_FORCE_N <= min(force) and max(force) <= MAX_WRIST_FORCE_N):
+        raise InvalidMessage("force out of range")
+    if len(torque) and not (-MAX_WRIST_TORQUE_N_M <= min(torque) and max(torque) <= MAX_WRIST_TORQUE_N_M):
+        raise InvalidMessage("torque out of range")
 
 
 def _hand_state(m: msgs.hand_state_t) -> None:
@@ -315,11 +356,13 @@ def _trial_event(m: msgs.trial_event_t) -> None:
 
 def _heartbeat(m: msgs.heartbeat_t) -> None:
     _enum(m.state, _HEARTBEAT_STATES, "state")
-    check(bool(m.name), "empty name")
+    check(SERVICE_NAME.fullmatch(m.name) is not None, "name not a service name")
 
 
 _RULES: dict[type, Callable] = {
     msgs.wam_state_t: _wam_state,
+    msgs.wam_command_t: _wam_command,
+    msgs.wam_ft_t: _wam_ft,
     msgs.hand_state_t: _hand_state,
     msgs.hand_command_t: _hand_command,
     msgs.sim_object_t: _sim_object,

@@ -33,7 +33,8 @@ class heartbeat_t(object):
 
         self.name = ""
         """
-        service name
+        service name: a lowercase letter, then up to 39 lowercase letters, digits or _ (every string
+        of the contract has at most 4096 characters)
         LCM Type: string
         """
 

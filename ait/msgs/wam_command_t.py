@@ -42,7 +42,8 @@ class wam_command_t(object):
 
         self.torque = [ 0.0 for dim0 in range(7) ]
         """
-        N m, joint order J1..J7
+        N m, joint order J1..J7; plausible within +-600 (ten times the strongest motor's; beyond:
+        refused by validation, not applied)
         LCM Type: double[7]
         """
 

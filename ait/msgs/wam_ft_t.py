@@ -31,13 +31,13 @@ class wam_ft_t(object):
 
         self.force = [ 0.0 for dim0 in range(3) ]
         """
-        N, sensor frame
+        N, sensor frame; plausible within +-2000 per axis (beyond: refused by validation)
         LCM Type: double[3]
         """
 
         self.torque = [ 0.0 for dim0 in range(3) ]
         """
-        N m, sensor frame, about the sensor origin
+        N m, sensor frame, about the sensor origin; plausible within +-200 per axis
         LCM Type: double[3]
         """
 

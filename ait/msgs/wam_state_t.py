@@ -46,19 +46,20 @@ class wam_state_t(object):
 
         self.position = [ 0.0 for dim0 in range(7) ]
         """
-        rad
+        rad; plausible within +-2 pi (beyond: refused by validation, as for the ranges below)
         LCM Type: double[7]
         """
 
         self.velocity = [ 0.0 for dim0 in range(7) ]
         """
-        rad/s
+        rad/s; plausible within +-25 (ten times the fastest joint's limit)
         LCM Type: double[7]
         """
 
         self.torque = [ 0.0 for dim0 in range(7) ]
         """
-        N m, torque applied by the motors after clipping to the limits
+        N m, torque applied by the motors after clipping to the limits; plausible within +-600 (ten
+        times the strongest motor's)
         LCM Type: double[7]
         """
 

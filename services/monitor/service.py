@@ -6,9 +6,10 @@ monitor covers the rig. Its metric ``rig_cpu_share`` adds up the CPU share (of o
 other services' heartbeats report: the rig's load, watched from one place.
 
 It takes heartbeats only from the registered services' names (and those it is told to expect): any
-process on the bus can publish a heartbeat, and one under another name (`../../etc/passwd`) is not
-a service of the rig. Such beats are refused and counted (metric ``heartbeats_refused``), and while
-they keep coming the rig is DEGRADED with the first name refused.
+process on the bus can publish a heartbeat, and one under another name (``intruder``; validation
+refuses names that are not service-shaped) is not a service of the rig. Such beats are refused and
+counted (metric ``heartbeats_refused``), and while they keep coming the rig is DEGRADED with the
+first name refused.
 """
 
 from dataclasses import dataclass
@@ -48,7 +49,7 @@ class Monitor(Service):
             return
         if msg.name not in self.accepted:
             self.ctx.metrics["heartbeats_refused"] += 1
-            self.refused = (now, self.refused[1] if self.refused else msg.name[:40])
+            self.refused = (now, self.refused[1] if self.refused else msg.name)
             return
         if msg.name not in self.beats:
             self.ctx.log.info("monitor: %s is up (pid %d)", msg.name, msg.pid)

@@ -54,8 +54,16 @@ def test_a_well_formed_message_passes(msg_type):
 BAD = [
     (_with(msgs.wam_state_t, position=(0, 0, math.nan, 0, 0, 0, 0)), "non-finite position"),
     (_with(msgs.wam_state_t, safety=9), "unknown safety"),
+    # finite but absurd: ten times the hardware's, or past every joint's range
+    (_with(msgs.wam_state_t, position=(0, 0, 0, 0, 1e308, 0, 0)), "position out of range"),
+    (_with(msgs.wam_state_t, position=(0, 0, 0, 0, -6.3, 0, 0)), "position out of range"),
+    (_with(msgs.wam_state_t, velocity=(0, 26.0, 0, 0, 0, 0, 0)), "velocity out of range"),
+    (_with(msgs.wam_state_t, torque=(0, -601.0, 0, 0, 0, 0, 0)), "torque out of range"),
     (_with(msgs.wam_command_t, torque=(0, 0, 0, math.inf, 0, 0, 0)), "non-finite torque"),
+    (_with(msgs.wam_command_t, torque=(1e12, 0, 0, 0, 0, 0, 0)), "torque out of range"),
     (_with(msgs.wam_ft_t, force=(math.nan, 0, 0)), "non-finite force"),
+    (_with(msgs.wam_ft_t, force=(0, 0, -2001.0)), "force out of range"),
+    (_with(msgs.wam_ft_t, torque=(0, 250.0, 0)), "torque out of range"),
     (_with(msgs.hand_state_t, pad_force=(0, -1, 0, 0)), "negative pad_force"),
     (_with(msgs.hand_state_t, spread=4.0), "spread out of range"),
     (_with(msgs.hand_command_t, mode=(2, 0, 0, 0), value=(3.0, 0, 0, 0)), "position value out of range"),
@@ -97,6 +105,12 @@ BAD = [
     (_with(msgs.task_t, lift_height=-0.1), "negative lift_height"),
     (_with(msgs.trial_event_t, event=99), "unknown event"),
     (_with(msgs.heartbeat_t, state=8), "unknown state"),
+    (_with(msgs.heartbeat_t, name="../../etc/passwd"), "name not a service name"),
+    (_with(msgs.heartbeat_t, name="Servo"), "name not a service name"),
+    (_with(msgs.heartbeat_t, name=""), "name not a service name"),
+    (_with(msgs.heartbeat_t, detail="x" * 4097), "detail too long"),
+    (_with(msgs.heartbeat_t, num_metrics=1, metric_names=["m" * 5000], metric_values=[0.0]), "metric_names too long"),
+    (_with(msgs.sim_control_t, op=msgs.sim_control_t.OP_REMOVE, name="x" * 5000), "name too long"),
     (_with(msgs.heartbeat_t, num_metrics=1, metric_names=["x_ms"], metric_values=[math.nan]),
      "non-finite metric_values"),
 ]
@@ -116,3 +130,12 @@ def test_sizes_that_do_not_match_their_arrays_are_refused_before_encoding():
     bad = _with(msgs.assist_status_t, num_goals=2, goal_track_id=[1], goal_probability=[0.5, 0.5])
     with pytest.raises(InvalidMessage, match="length of goal_track_id"):
         validate(bad)
+
+
+def test_the_arm_at_the_ends_of_its_ranges_passes():
+    """The plausible ranges are wide of the hardware's: a WAM at its joint limits, its speed limits
+    and its motors' torques is a message to act on."""
+    validate(_with(msgs.wam_state_t, position=(-2.6, 2.0, 2.8, 3.14, -4.76, 1.6, -3.0), velocity=(2.5,) * 7,
+                   torque=(30.0, 60.0, 30.0, 30.0, 10.0, 10.0, 6.0)))
+    validate(_with(msgs.wam_command_t, torque=(-30.0, -60.0, -30.0, -30.0, -10.0, -10.0, -6.0)))
+    validate(_with(msgs.wam_ft_t, force=(160.0, -160.0, 160.0), torque=(20.0, -20.0, 20.0)))

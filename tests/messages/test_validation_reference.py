@@ -27,7 +27,13 @@ from ait.validation import (  # the package's helpers, whose code the compiled v
     INNER_LINK_MAX_RAD,
     MAX_ANGULAR_SPEED_RAD_S,
     MAX_FINGER_SPEED_RAD_S,
+    MAX_JOINT_ANGLE_RAD,
+    MAX_JOINT_SPEED_RAD_S,
+    MAX_JOINT_TORQUE_N_M,
+    MAX_STRING_CHARS,
     MAX_USER_SPEED_M_S,
+    MAX_WRIST_FORCE_N,
+    MAX_WRIST_TORQUE_N_M,
     QUATERNION_NORM_TOLERANCE,
     SPREAD_MAX_RAD,
     InvalidMessage,
@@ -59,16 +65,18 @@ _PRIMITIVES = frozenset({"int8_t", "int16_t", "int32_t", "int64_t", "boolean", "
 
 @functools.cache
 def _structure(msg_type: type) -> _Structure:
-    sized, floats, float_arrays, nested, nested_arrays = [], [], [], [], []
+    sized, strings, string_arrays, floats, float_arrays, nested, nested_arrays = [], [], [], [], [], [], []
     for name, typename, dims in zip(msg_type.__slots__, msg_type.__typenames__, msg_type.__dimensions__):
-        is_float, is_struct = typename in _FLOATS, typename not in _PRIMITIVES
         if dims is None:
-            (floats if is_float else nested if is_struct else []).append(name)
+            {"double": floats, "float": floats, "string": strings}.get(
+                typename, nested if typename not in _PRIMITIVES else []).append(name)
             continue
         if isinstance(dims[0], str):
             sized.append((name, dims[0]))
-        (float_arrays if is_float else nested_arrays if is_struct else []).append(name)
-    return _Structure(tuple(sized), tuple(floats), tuple(float_arrays), tuple(nested), tuple(nested_arrays))
+        {"double": float_arrays, "float": float_arrays, "string": string_arrays}.get(
+            typename, nested_arrays if typename not in _PRIMITIVES else []).append(name)
+    return _Structure(tuple(sized), tuple(strings), tuple(string_arrays), tuple(floats), tuple(float_arrays),
+                      tuple(nested), tuple(nested_arrays))
 
 
 def _check_structure(msg) -> None:
@@ -77,6 +85,10 @@ def _check_structure(msg) -> None:
     for name, size in plan.sized:
         if len(getattr(msg, name)) != getattr(msg, size):
             raise InvalidMessage(f"length of {name}")
+    for name in plan.strings:
+        check(len(getattr(msg, name)) <= MAX_STRING_CHARS, f"{name} too long")
+    for name in plan.string_arrays:
+        check(all(len(text) <= MAX_STRING_CHARS for text in getattr(msg, name)), f"{name} too long")
     for name in plan.floats:
         if not math.isfinite(getattr(msg, name)):
             raise InvalidMessage(f"non-finite {name}")
@@ -92,8 +104,24 @@ def _check_structure(msg) -> None:
 
 # --- rules per type ----------------------------------------------------------------------------
 
+def _all_within(values, bound: float, reason: str) -> None:
+    check(all(-bound <= value <= bound for value in values), reason)
+
+
 def _wam_state(m: msgs.wam_state_t) -> None:
     _enum(m.safety, _SAFETY, "safety")
+    _all_within(m.position, MAX_JOINT_ANGLE_RAD, "position out of range")
+    _all_within(m.velocity, MAX_JOINT_SPEED_RAD_S, "velocity out of range")
+    _all_within(m.torque, MAX_JOINT_TORQUE_N_M, "torque out of range")
+
+
+def _wam_command(m: msgs.wam_command_t) -> None:
+    _all_within(m.torque, MAX_JOINT_TORQUE_N_M, "torque out of range")
+
+
+def _wam_ft(m: msgs.wam_ft_t) -> None:
+    _all_within(m.force, MAX_WRIST_FORCE_N, "force out of range")
+    _all_within(m.torque, MAX_WRIST_TORQUE_N_M, "torque out of range")
 
 
 def _hand_state(m: msgs.hand_state_t) -> None:
@@ -148,6 +176,8 @@ def _servo_target(m: msgs.servo_target_t) -> None:
 _RULES: dict[type, Callable] = {
     **validation._RULES,
     msgs.wam_state_t: _wam_state,
+    msgs.wam_command_t: _wam_command,
+    msgs.wam_ft_t: _wam_ft,
     msgs.hand_state_t: _hand_state,
     msgs.hand_command_t: _hand_command,
     msgs.neural_bins_t: _neural_bins,
