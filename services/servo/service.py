@@ -31,6 +31,10 @@ from services.servo.payload import Payload
 from services.servo.task_space import joint_velocities
 
 CONTROL_PERIOD_S = 0.002  # WAM_STATE's period: the first step's dt
+# a state further from the last than the arm's watchdog (50 ms: it has faulted meanwhile, and is
+# taken up again from where it is), or not after it (a spoofed or replayed stamp), moves the
+# reference by one period, not by the gap
+MAX_STEP_S = 0.05
 
 
 class Servo(Service):
@@ -75,7 +79,8 @@ class Servo(Service):
         self.qd_command = self.goal_position = self.goal_rotation = None
         self.last_state_us: int | None = None
         self.last_step: _Step | None = None
-        self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0)
+        self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0, nonfinite_torques=0,
+                                state_gaps=0)
 
     # --- inputs -------------------------------------------------------------------------------------
 
@@ -108,6 +113,9 @@ class Servo(Service):
         # the arm's own sampling interval, not the arrivals' (which jitter with the bus and the
         # scheduler): the reference moves with the time the arm moved in
         dt = CONTROL_PERIOD_S if self.last_state_us is None else (msg.utime - self.last_state_us) / 1e6
+        if not 0.0 < dt <= MAX_STEP_S:
+            self.ctx.metrics["state_gaps"] += 1
+            dt = CONTROL_PERIOD_S
         self.last_state_us = msg.utime
         self.last_step = self._saved(msg, now, dt)
         self._step(msg, now, dt, now)
@@ -123,6 +131,10 @@ class Servo(Service):
         qd_command = self._joint_velocities(frames, q, now, dt)
         gravity = frames_gravity_torques(self.description, arm_frames, payload_kg=self.payload.mass_kg)
         torque = self.loop.torques(qd_command, qd, self.q_ref - q, gravity, self.stall.scale)
+        if not np.isfinite(torque).all():  # a numerical blow-up: hold the arm up, and start again from it
+            self.ctx.metrics["nonfinite_torques"] += 1
+            self._anchor(q)
+            torque = np.where(np.isfinite(gravity), gravity, 0.0)
         command = msgs.wam_command_t()
         command.utime = utime
         command.cause_utime = self.target.cause_utime if self.target else 0

@@ -251,3 +251,42 @@ def test_a_heavy_cube_is_carried_level_once_its_weight_comes_off_the_table(servo
     cube_now = rig.rig.truth("cube")
     assert cube_now.touching_hand and not cube_now.touching_table, "still held"
     np.testing.assert_allclose(heights, lifted[2], atol=0.02, err_msg="carried level")
+
+
+def test_a_numerical_blow_up_holds_the_arm_and_is_counted_not_sent(servo_rig):
+    """A torque that is not finite is never published (validation refuses it, and that cycle sent
+    no command): the servo holds the arm up on gravity, starts again from where it is, and counts."""
+    rig = servo_rig()
+    rig.drive(lambda t: target(), 0.3)
+    held = grasp(rig.last())[:3, 3]
+    commands = len(rig.rig.received["WAM_COMMAND"])
+    rig.servo.q_ref = np.full(7, np.nan)  # as a blow-up of the reference would leave it
+    rig.drive(lambda t: target(), 0.3)
+    assert rig.servo.ctx.metrics["nonfinite_torques"] == 1
+    sent = rig.rig.received["WAM_COMMAND"][commands:]
+    assert len(sent) >= 0.3 / 0.002 - 2, "a command for every state, the one that blew up too"
+    assert all(np.isfinite(c.torque).all() for c in sent)
+    assert all(state.safety == ACTIVE for state in rig.states[-150:])
+    assert np.linalg.norm(grasp(rig.last())[:3, 3] - held) < 0.005
+
+
+def test_a_state_stamped_far_from_the_last_moves_the_reference_by_one_period():
+    """A spoofed or replayed WAM_STATE stamp (here 1000 s ahead) must not move the reference by what
+    its velocity command would do in that gap."""
+    from ait.runtime import Lockstep
+    from services.servo import Servo
+
+    with Lockstep() as sim:
+        servo = sim.add(Servo)
+        sim.start()
+        sim.publish("SERVO_TARGET", velocity_target(linear=(0.05, 0.0, 0.0)))
+        state = msgs.wam_state_t()
+        state.position, state.safety = list(DESCRIPTION.arm.neutral_rad), ACTIVE
+        for stamp_s in (0.002, 0.004, 1000.0, 0.006):
+            state.utime = round(stamp_s * 1e6)
+            before = servo.q_ref
+            sim.run_for(0.002)
+            sim.publish("WAM_STATE", state)
+            if before is not None:
+                assert np.abs(servo.q_ref - before).max() < 0.05 * 0.002 * 10, "one period's worth at most"
+        assert servo.ctx.metrics["state_gaps"] == 2, "the jump ahead and the one back"
