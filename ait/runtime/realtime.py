@@ -3,9 +3,10 @@
 Periodic tasks run on absolute deadlines (start + k * period), so lateness never accumulates; a
 run that starts late is measured, and deadlines that passed entirely while a run was going are
 skipped and counted as overruns rather than fired in a burst. Messages are handled on the same
-thread, so a service never sees two calls at once: whatever has arrived is handled before each task
-runs, also when the loop is behind and its tasks run back to back (an emulator step must see the
-command that came during the last one), and as it arrives while the loop waits for a deadline.
+thread, so a service never sees two calls at once: what has arrived is handled before each task
+runs (for 2 ms at most, then the task), also when the loop is behind and its tasks run back to back
+(an emulator step must see the command that came during the last one), and as it arrives while the
+loop waits for a deadline.
 SIGINT and SIGTERM stop the loop within one wait (5 ms at most); the service's ``stop`` runs and a
 last heartbeat says STOPPING.
 
