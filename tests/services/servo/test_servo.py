@@ -6,8 +6,10 @@ import pytest
 
 from ait import msgs
 from ait.model_library import load_object
+from ait.runtime import Lockstep
 from services.emulator.safety import ACTIVE
 from services.emulator.service import EmulatorParams
+from services.servo import Servo
 from services.servo.params import ServoParams
 from services.servo.task_space import rotation_error
 from tests.services.servo.conftest import DESCRIPTION, Target, elbow_height, grasp, target
@@ -147,19 +149,23 @@ def test_a_pose_far_outside_the_workspace_is_refused_and_the_last_target_kept(se
     assert np.linalg.norm(grasp(rig.last())[:3, 3] - held) < 0.002
 
 
+def servo_alone_moving(sim: Lockstep) -> tuple[Servo, msgs.wam_state_t]:
+    """A servo without an arm, started on ``sim`` and given a 5 cm/s target, and an active
+    WAM_STATE at the neutral pose for the test to stamp and send."""
+    servo = sim.add(Servo)
+    sim.start()
+    sim.publish("SERVO_TARGET", velocity_target(linear=(0.05, 0.0, 0.0)))
+    state = msgs.wam_state_t()
+    state.position, state.safety = list(DESCRIPTION.arm.neutral_rad), ACTIVE
+    return servo, state
+
+
 def test_the_reference_moves_with_the_arms_sampling_time_not_with_when_its_states_arrive():
     """In real time WAM_STATEs arrive with the bus's and the scheduler's jitter; their stamps are the
     arm's. Integrated over arrival times, the reference ran ahead of the arm and fell back."""
-    from ait.runtime import Lockstep
-    from services.servo import Servo
-
     def reference_after(arrival_gaps_us) -> np.ndarray:
         with Lockstep() as sim:
-            servo = sim.add(Servo)
-            sim.start()
-            sim.publish("SERVO_TARGET", velocity_target(linear=(0.05, 0.0, 0.0)))
-            state = msgs.wam_state_t()
-            state.position, state.safety = list(DESCRIPTION.arm.neutral_rad), ACTIVE
+            servo, state = servo_alone_moving(sim)
             stamp = sim.now
             for gap_us in arrival_gaps_us:
                 stamp += 2_000
@@ -177,8 +183,6 @@ def test_the_reference_moves_with_the_arms_sampling_time_not_with_when_its_state
 def test_a_target_between_two_states_is_answered_at_once_as_if_it_had_come_before_the_state():
     """The arm applies the newest command at its next step; answered only at the next state, the
     user's command waited up to a period longer."""
-    from ait.runtime import Lockstep
-    from services.servo import Servo
 
     def commands(target_after_state: bool) -> list[msgs.wam_command_t]:
         sent = []
@@ -273,15 +277,8 @@ def test_a_numerical_blow_up_holds_the_arm_and_is_counted_not_sent(servo_rig):
 def test_a_state_stamped_far_from_the_last_moves_the_reference_by_one_period():
     """A spoofed or replayed WAM_STATE stamp (here 1000 s ahead) must not move the reference by what
     its velocity command would do in that gap."""
-    from ait.runtime import Lockstep
-    from services.servo import Servo
-
     with Lockstep() as sim:
-        servo = sim.add(Servo)
-        sim.start()
-        sim.publish("SERVO_TARGET", velocity_target(linear=(0.05, 0.0, 0.0)))
-        state = msgs.wam_state_t()
-        state.position, state.safety = list(DESCRIPTION.arm.neutral_rad), ACTIVE
+        servo, state = servo_alone_moving(sim)
         for stamp_s in (0.002, 0.004, 1000.0, 0.006):
             state.utime = round(stamp_s * 1e6)
             before = servo.q_ref
