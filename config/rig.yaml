@@ -12,6 +12,8 @@ services: [emulator, servo, assist, subject, decoder, trials, monitor]
 
 emulator:
   start_pose: neutral   # where the arm starts, and where the experimenter's resets put it (the paper's)
+servo:
+  clear_watchdog_faults: true   # a simulated arm is taken back after a watchdog fault (a restarted servo); hardware: the operator's call
 assist:
   mode: ait             # autonomy infused teleoperation; dc: the user's velocities as they are
 decoder:

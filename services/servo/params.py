@@ -53,3 +53,8 @@ class ServoParams:
     payload_time_constant_s: float = param(0.25, "the weight read while holding is smoothed over this")
     # deadman
     deadman_timeout_s: float = param(0.15, "stop when no valid target came for this long")
+    # faults
+    clear_watchdog_faults: bool = param(False, "clear a watchdog fault (no WAM_COMMAND in time: this servo "
+                                               "restarted, or its host stalled) and take the arm back from "
+                                               "where it is; a velocity or torque fault is left to the operator. "
+                                               "A rig's policy: the simulated rig sets it")

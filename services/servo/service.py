@@ -80,7 +80,7 @@ class Servo(Service):
         self.last_state_us: int | None = None
         self.last_step: _Step | None = None
         self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0, nonfinite_torques=0,
-                                state_gaps=0)
+                                state_gaps=0, watchdog_faults_cleared=0)
 
     # --- inputs -------------------------------------------------------------------------------------
 
@@ -140,6 +140,9 @@ class Servo(Service):
         command.cause_utime = self.target.cause_utime if self.target else 0
         command.state_utime = msg.utime
         command.torque = torque.tolist()
+        if msg.safety == msgs.wam_state_t.SAFETY_FAULT_TIMEOUT and self.params.clear_watchdog_faults:
+            command.reset_fault = True  # the arm goes idle, and follows the next command (anchored at it)
+            self.ctx.metrics["watchdog_faults_cleared"] += 1
         self.ctx.publish("WAM_COMMAND", command)
 
     def publish_hand(self, now: int, dt: float) -> None:

@@ -287,3 +287,29 @@ def test_a_state_stamped_far_from_the_last_moves_the_reference_by_one_period():
             if before is not None:
                 assert np.abs(servo.q_ref - before).max() < 0.05 * 0.002 * 10, "one period's worth at most"
         assert servo.ctx.metrics["state_gaps"] == 2, "the jump ahead and the one back"
+
+
+def _commands_lost_for(rig, seconds: float) -> None:
+    """The servo's WAM_COMMANDs go nowhere for ``seconds`` (a servo stalled or restarting), then
+    reach the arm again."""
+    publish = rig.servo.ctx.publish
+    rig.servo.ctx.publish = lambda channel, msg: None if channel == "WAM_COMMAND" else publish(channel, msg)
+    rig.drive(lambda t: target(), seconds)
+    rig.servo.ctx.publish = publish
+
+
+@pytest.mark.parametrize("clear", [True, False])
+def test_a_watchdog_fault_is_cleared_and_the_arm_taken_back_where_the_policy_allows(servo_rig, clear):
+    rig = servo_rig(ServoParams(clear_watchdog_faults=clear))
+    rig.drive(lambda t: target(), 0.3)
+    held = grasp(rig.last())[:3, 3]
+    _commands_lost_for(rig, 0.08)
+    assert rig.last().safety == msgs.wam_state_t.SAFETY_FAULT_TIMEOUT
+    rig.drive(lambda t: target(), 0.5)
+    if not clear:
+        assert rig.last().safety == msgs.wam_state_t.SAFETY_FAULT_TIMEOUT, "left to the operator"
+        return
+    assert rig.last().safety == ACTIVE and rig.servo.ctx.metrics["watchdog_faults_cleared"] >= 1
+    assert np.linalg.norm(grasp(rig.last())[:3, 3] - held) < 0.01, "taken back where it sagged to (3 mm here)"
+    torques = np.array([c.torque for c in rig.rig.received["WAM_COMMAND"][-240:]])
+    assert np.abs(np.diff(torques, axis=0)).max() < 2.0, "bumpless: no jump in the commanded torques"
