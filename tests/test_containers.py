@@ -4,8 +4,8 @@ the default rig publishes arrives at its contract's rate, and one ARAT trial com
 Left out of the default run (``long``): run it with ``-m containers -s`` (``-s`` shows its figures).
 It needs a Docker engine (``scripts/containers engine`` starts one); the first run builds the image
 (about 3.5 minutes on a cold cache, base included), then the rig runs for one to a few minutes: a
-trial takes 20 s to its 2-minute limit, and one that ends with the arm faulted (it happens in real
-time, see the README's Known limits) is followed by the experimenter's next, up to its three. The
+trial takes 20 s to its 2-minute limit, and one the arm's fault aborts (it happens in real time, see
+the README's Known limits) is run again by the experimenter, up to its ``max_aborts`` in a row. The
 rig runs as its own compose project on a private LCM port, so it does not disturb a rig already up;
 it is brought down whatever happens.
 
@@ -110,6 +110,9 @@ class Listener:
     def endings(self) -> list[msgs.trial_event_t]:
         return [event for _, event in self.events if event.event in ENDINGS]
 
+    def aborted(self) -> list[msgs.trial_event_t]:
+        return [event for _, event in self.events if event.event == E.EVENT_ABORTED]
+
 
 def realtime() -> list[str]:
     """The prefix that runs a command at SCHED_FIFO 10, where this process may; else none."""
@@ -153,11 +156,6 @@ def container_starts() -> dict[str, int]:
         at = datetime.fromisoformat(seconds).replace(tzinfo=UTC)
         starts[name] = int(at.timestamp()) * 1_000_000 + int((fraction + "000000")[:6])
     return starts
-
-
-def completed(event: msgs.trial_event_t) -> bool:
-    """A trial that ended with an outcome (success, failure, timeout), not with the arm faulted."""
-    return event.event in ENDINGS and not event.detail.startswith("arm faulted")
 
 
 def describe(event: msgs.trial_event_t) -> str:
@@ -222,14 +220,14 @@ def test_the_containerised_rig_publishes_every_channel_at_its_rate_and_completes
         listener.handle_for(WINDOW_S)
         window_end_us = time.time_ns() // 1000
 
-        # one trial to its end; the experimenter starts its first as soon as it runs. The arm faults
-        # now and then in real time (README, Known limits), and such a trial is not completed: the
-        # experimenter's next one (of its 3) may be
+        # one trial to its end; the experimenter starts its first once the subject is there. The arm
+        # faults now and then in real time (README, Known limits): the experimenter aborts such a
+        # trial and runs it again, up to max_aborts attempts in a row
         trials = config.params_of("trials")
         per_trial_s = trials.time_limit_s + trials.settle_s + trials.inter_trial_s + 5.0
         started = [at for at, event in listener.events if event.event == E.EVENT_START]
-        deadline = (started[0] if started else time.monotonic()) + trials.trials * per_trial_s + 30.0
-        listener.wait(lambda: any(map(completed, listener.endings())) or len(listener.endings()) >= trials.trials,
+        deadline = (started[0] if started else time.monotonic()) + trials.max_aborts * per_trial_s + 30.0
+        listener.wait(lambda: listener.endings() or len(listener.aborted()) >= trials.max_aborts,
                       max(deadline - time.monotonic(), 0.0))
         states = container_states()
     finally:
@@ -263,9 +261,9 @@ def test_the_containerised_rig_publishes_every_channel_at_its_rate_and_completes
     assert silent == {}, "every service's heartbeat at 1 Hz"
 
     endings = [event for event in events if event.event in ENDINGS]
-    faulted = [event for event in endings if not completed(event)]
-    assert endings, f"no trial ended within {trials.trials} trials' time"
-    assert any(map(completed, endings)), f"every trial ended with the arm faulted: {[e.detail for e in faulted]}"
-    first = next(filter(completed, endings))
+    aborted = [event for event in events if event.event == E.EVENT_ABORTED]
+    assert endings, f"no trial completed; attempts aborted: {[e.detail for e in aborted]}"
+    first = endings[0]
     print(f"the first trial completed: {first.protocol} {first.object}, {ENDINGS[first.event]} at "
-          f"{first.elapsed_s:.1f} s; {endings.index(first)} trial(s) before it ended with the arm faulted")
+          f"{first.elapsed_s:.1f} s; {len([e for e in aborted if e.utime < first.utime])} attempt(s) before "
+          f"it aborted by an arm fault")

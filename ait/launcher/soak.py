@@ -42,7 +42,7 @@ WAM = msgs.wam_state_t
 FAULTS = {WAM.SAFETY_FAULT_VELOCITY: "velocity", WAM.SAFETY_FAULT_TIMEOUT: "watchdog",
           WAM.SAFETY_FAULT_TORQUE: "torque"}
 ENDINGS = {msgs.trial_event_t.EVENT_SUCCESS: "success", msgs.trial_event_t.EVENT_FAILURE: "failure",
-           msgs.trial_event_t.EVENT_TIMEOUT: "timeout"}
+           msgs.trial_event_t.EVENT_TIMEOUT: "timeout", msgs.trial_event_t.EVENT_ABORTED: "aborted (run again)"}
 START_TIMEOUT_S = 180.0  # for every service to run: the first start of perception builds its templates
 SETTLE_S = 3.0  # from every service running to the first block
 LIVE = ("HEARTBEAT", "TRIAL_EVENT")  # heard as they come; the rest is read from the log

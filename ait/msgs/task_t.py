@@ -8,7 +8,11 @@ from io import BytesIO
 import struct
 
 class task_t(object):
-    """ TASK, on demand, from the experimenter to the (simulated) subject: what to do next. """
+    """
+    TASK, on demand, from the experimenter to the (simulated) subject: what to do next. The
+    instruction in force is sent again, unchanged (utime too), about once a second, for a subject that
+    starts late; a receiver acts on each instruction once.
+    """
 
     __slots__ = ["utime", "trial_id", "action", "object", "destination", "lift_height"]
 

@@ -33,6 +33,11 @@ class trial_event_t(object):
     EVENT_TIMEOUT = 8
     EVENT_MARK = 9
     """ an experimenter's mark from the keyboard (hardware runs) """
+    EVENT_ABORTED = 10
+    """
+    the rig stopped the trial (detail says why, e.g. "arm faulted: ..."): not the subject's
+    doing and no outcome; the trial is run again under the same trial_id
+    """
 
     def __init__(self):
         self.utime = 0

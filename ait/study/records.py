@@ -20,6 +20,7 @@ EVENT_NAMES = {getattr(msgs.trial_event_t, name): name.removeprefix("EVENT_")
                for name in dir(msgs.trial_event_t) if name.startswith("EVENT_")}
 KINDS = {name: kind for kind, name in EVENT_NAMES.items()}
 ENDINGS = ("SUCCESS", "FAILURE", "TIMEOUT")
+ABORTED = "ABORTED"  # the rig stopped the attempt; the trial runs again
 UNFINISHED = "UNFINISHED"  # the study stopped waiting before the experimenter ended the trial
 EFFORT_NOTE = ("difficulty proxy: a simulated subject cannot rate difficulty; path_length_m (end-effector "
                "path, m) and submovements (corrective sub-movements: peaks of the smoothed speed) report "
@@ -44,13 +45,16 @@ def event_from_message(msg: msgs.trial_event_t) -> TrialEvent:
 
 def split_trials(events: list[TrialEvent]) -> list[list[TrialEvent]]:
     """The events of each trial, START first and the ending last; events before the first START are
-    dropped, and a trial still open at the end comes last without its ending."""
+    dropped, and a trial still open at the end comes last without its ending. An attempt the rig
+    aborted is no trial (the experimenter runs it again): it is dropped too."""
     trials: list[list[TrialEvent]] = []
     for event in events:
         if event.event == "START":
             trials.append([event])
         elif trials and trials[-1][-1].event not in ENDINGS:
             trials[-1].append(event)
+            if event.event == ABORTED:
+                trials.pop()
     return trials
 
 

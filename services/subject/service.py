@@ -137,6 +137,7 @@ class Subject(Service):
         keep_us = self.delay_us + 2 * self.bin_us  # WATCH compares two views a bin apart
         self.arm, self.hand, self.truth = DelayLine(keep_us), DelayLine(keep_us), DelayLine(keep_us)
         self.task = Task(Action.REST)
+        self.instruction: tuple | None = None  # the TASK acted on, to know its repeats
         self.state = first_state(self.task)
         self.depth_error_m = 0.0  # this attempt's misjudgment of the hand's depth
         self.stillness = Stillness(p.still_radius_m)
@@ -148,6 +149,10 @@ class Subject(Service):
     # --- what it hears and sees --------------------------------------------------------------------
 
     def on_task(self, msg: msgs.task_t, now: int) -> None:
+        instruction = (msg.utime, msg.trial_id, msg.action, msg.object, tuple(msg.destination), msg.lift_height)
+        if instruction == self.instruction:  # repeated for whoever missed it: already under way
+            return
+        self.instruction = instruction
         self.task = Task(Action(msg.action), msg.object, np.array(msg.destination), msg.lift_height)
         self.state = first_state(self.task)
         self._judge_depth()

@@ -3,10 +3,14 @@
 A trial: the protocol's scene is loaded (SIM_CONTROL OP_RESET, which also puts the arm at the
 emulator's start pose: run it with ``start_pose=neutral``, the paper's start) and its objects put
 where the protocol says (OP_REMOVE + OP_SPAWN); once the emulator has accepted every request and
-``settle_s`` has passed, TRIAL_EVENT START and the TASK go out, and the scene's truth is judged
+``settle_s`` has passed, and while the rig is ready (the user there, a USER_COMMAND within
+``wait_for_user_s``: a subject, decoder or teleop not yet up would miss the start; the arm not
+faulted), TRIAL_EVENT START and the TASK go out, and the scene's truth is judged
 (:mod:`.scoring`) until SUCCESS, FAILURE or TIMEOUT at ``time_limit_s``. Then TASK RETURN for
 ``inter_trial_s``, and the next trial; after the last, TASK REST and the service stays idle. A
-runner counts the terminal events (SUCCESS, FAILURE, TIMEOUT): one per trial.
+runner counts the terminal events (SUCCESS, FAILURE, TIMEOUT): one per trial. The instruction in
+force is sent again every ``repeat_task_s``, unchanged (its own utime), so that a user who starts or
+restarts mid-trial hears it; a receiver acts on an instruction once.
 
 Events beyond the message's own comments:
 - every event's ``elapsed_s`` is from the trial's START, whose ``detail`` is the scene loaded;
@@ -15,7 +19,11 @@ Events beyond the message's own comments:
   REST, the block put back at a random place left of the partition (also when it fell off the
   table), and after ``replace_s`` the TRANSPORT is given again;
 - FAILURE ``detail``: "out of reach" (dropped where it cannot be grasped again), "grasped X, not Y"
-  (multi-object), "arm faulted: ..." (the WAM's safety stopped it), or the experimenter's note;
+  (multi-object), or the experimenter's note;
+- ABORTED: the rig stopped the trial ("arm faulted: ...", the WAM's safety): no outcome, the subject
+  is told REST and the trial runs again under the same id once the arm is back (a watchdog fault
+  the servo clears itself where ``clear_watchdog_faults`` allows, anything else an operator's reset);
+  ``max_aborts`` in a row end the run, for a person to look;
 - with ``marks`` (hardware: no SIM_TRUTH, no SIM_CONTROL; the scene is set by hand between trials)
   each line typed on stdin is a mark (:mod:`.marks`): EVENT_MARK with the line in ``detail``, then
   the event its key names with the note as ``detail``.
@@ -72,6 +80,10 @@ class TrialsParams:
     settle_s: float = param(1.0, "from the scene set to START: objects settle, the subject sees them")
     replace_s: float = param(1.0, "box_and_blocks: from the block put back to the next TRANSPORT")
     inter_trial_s: float = param(2.0, "TASK RETURN this long between trials (with marks: to set the scene)")
+    wait_for_user_s: float = param(0.5, "a trial starts only while the user has sent a USER_COMMAND within "
+                                        "this long (0: without waiting)")
+    repeat_task_s: float = param(1.0, "the instruction in force is sent again this often, unchanged")
+    max_aborts: int = param(3, "a trial the rig aborted this many times in a row ends the run")
     answer_timeout_s: float = param(2.0, "SIM_CONTROL unanswered this long is sent again")
     marks: bool = param(False, "hardware: score from stdin marks, no SIM_CONTROL (see the service docstring)")
     tick_hz: float = param(20.0, "rate of the trial's clock: start, time limit, marks")
@@ -81,10 +93,10 @@ class TrialsParams:
             raise ParamError(f"{self.protocol!r} is not one of {', '.join(PROTOCOLS)}", "protocol")
         if self.mode not in MODES:
             raise ParamError(f"{self.mode!r} is not one of {', '.join(MODES)}", "mode")
-        for name in ("trials", "time_limit_s"):
+        for name in ("trials", "time_limit_s", "repeat_task_s", "max_aborts"):
             if not getattr(self, name) > 0:
                 raise ParamError(f"must be positive, not {getattr(self, name)}", name)
-        for name in ("grasp_s", "let_go_s"):
+        for name in ("grasp_s", "let_go_s", "wait_for_user_s"):
             if not 0 <= getattr(self, name) < np.inf:
                 raise ParamError(f"must be a duration >= 0, not {getattr(self, name)}", name)
         if self.protocol == "arat" and f"arat_{self.object}" not in scene_names():
@@ -112,6 +124,7 @@ class Trials(Service):
         Input("ASSIST_STATUS", "on_assist_status"),
         Input("ARM_STATE", "on_arm_state"),
         Input("SIM_EVENT", "on_sim_event"),
+        Input("USER_COMMAND", "on_user_command"),
     )
     outputs = ("SIM_CONTROL", "TASK", "TRIAL_EVENT")
     periodic = (Periodic("tick", hz="tick_hz"),)
@@ -119,7 +132,9 @@ class Trials(Service):
     def start(self, now: int) -> None:
         p = self.params
         self.layout = Layout(carry_height_m=p.carry_height_m, separation_m=p.separation_m)
-        self.trial_id = -1
+        self.trial_id, self.next_trial_id = -1, 0
+        self.aborts = 0  # of the trial in hand, in a row
+        self.arm_fault = ""  # the arm's safety_reason while it is faulted
         self.phase, self.until_us = "between", now  # the first tick starts the first trial
         self.plan: TrialPlan | None = None
         self.scorer: Scorer | None = None
@@ -128,12 +143,16 @@ class Trials(Service):
         self.pending: set[int] = set()
         self.next_request = 1
         self.fingers = 0
+        self.user_heard_us: int | None = None
+        self.task: msgs.task_t | None = None  # the instruction in force
+        self.task_sent_us = now
         self.events: list[tuple[int, float, str]] = []  # this trial's (EVENT_*, elapsed_s, detail)
         self.records: list[TrialRecord] = []
         self.reader = LineReader() if p.marks else None
         self.scene_trouble = Trouble(self.ctx, "trials", "setting the scene", "scene set")
         self.label_trouble = Trouble(self.ctx, "trials", "mode label", "the assist's mode matches the label")
-        self.ctx.metrics.update(trial=-1, trials_done=0, transfers=0)
+        self.ready_trouble = Trouble(self.ctx, "trials", "waiting to start", "ready to start")
+        self.ctx.metrics.update(trial=-1, trials_done=0, trials_aborted=0, transfers=0)
         if p.marks:
             self.ctx.log.info("trials: %s", HELP)
 
@@ -146,14 +165,18 @@ class Trials(Service):
     def on_hand_state(self, msg: msgs.hand_state_t, now: int) -> None:
         self.fingers = fingers_touching(msg, self.params.contact_n)
 
+    def on_user_command(self, msg: msgs.user_command_t, now: int) -> None:
+        self.user_heard_us = now
+
     def on_assist_status(self, msg: msgs.assist_status_t, now: int) -> None:
         actual = "ait" if msg.mode == msgs.assist_status_t.MODE_AIT else "dc"
         self.label_trouble.report("" if actual == self.params.mode else
                                   f"the assist runs {actual}, the trials are labelled {self.params.mode}")
 
     def on_arm_state(self, msg: msgs.wam_state_t, now: int) -> None:
-        if self.phase in ("running", "replacing") and msg.safety in FAULTS:
-            self._handle(self.scorer.declared(E.EVENT_FAILURE, f"arm faulted: {msg.safety_reason}"), now)
+        self.arm_fault = msg.safety_reason if msg.safety in FAULTS else ""
+        if self.arm_fault and self.phase in ("running", "replacing"):
+            self._abort(f"arm faulted: {self.arm_fault}", now)
 
     def on_truth(self, msg: msgs.sim_truth_t, now: int) -> None:
         if self.phase != "running" or self.params.marks:
@@ -202,19 +225,30 @@ class Trials(Service):
             if self.unanswered > 1:  # the first may have gone out before a starting emulator listened
                 self.scene_trouble.report("the emulator does not answer SIM_CONTROL; asking again")
             self._set_scene(now)
-        elif self.phase == "settle" and now >= self.until_us:
+        elif self.phase == "settle" and now >= self.until_us and self._ready(now):
             self._start(now)
         elif self.phase == "replacing" and self.until_us is not None and now >= self.until_us:
             self.phase = "running"
             self._instruct(self.plan.action, now)
+        repeat_due = now - self.task_sent_us >= self.params.repeat_task_s * 1e6
+        if repeat_due and self.task is not None and self.phase != "done":
+            self._say(now)
+
+    def _ready(self, now: int) -> bool:
+        wait_us = self.params.wait_for_user_s * 1e6
+        user_there = wait_us == 0 or (self.user_heard_us is not None and now - self.user_heard_us <= wait_us)
+        why = (f"the arm is faulted ({self.arm_fault})" if self.arm_fault else
+               "" if user_there else "no USER_COMMAND: the user is not there")
+        self.ready_trouble.report(f"trial {self.trial_id}: {why}" if why else "")
+        return not why
 
     def _next_trial(self, now: int) -> None:
-        if self.trial_id + 1 >= self.params.trials:
+        if self.next_trial_id >= self.params.trials:
             self.phase = "done"
             self._instruct(T.ACTION_REST, now)
             self.ctx.log.info("trials: all %d done", self.params.trials)
             return
-        self.trial_id += 1
+        self.trial_id = self.next_trial_id
         self.ctx.metrics["trial"] = self.trial_id
         self._instruct(T.ACTION_REST, now)
         if self.params.marks:  # the experimenter set the scene by hand
@@ -265,7 +299,24 @@ class Trials(Service):
             if event.kind in TERMINAL:
                 self._end(now)
 
+    def _abort(self, reason: str, now: int) -> None:
+        """The rig, not the subject, stopped the trial: it does not count, and runs again."""
+        self._event(Event(E.EVENT_ABORTED, self.plan.target, reason), now)
+        self.aborts += 1
+        self.ctx.metrics["trials_aborted"] += 1
+        self._instruct(T.ACTION_REST, now)
+        self.pending.clear()
+        if self.aborts >= self.params.max_aborts:
+            self.phase = "done"
+            why = f"trial {self.trial_id}: {self.aborts} aborted attempts in a row ({reason}): the run ends"
+            self.ctx.log.error("trials: %s; the rig needs a person", why)
+            self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, why)
+            return
+        self.ctx.log.warning("trials: trial %d aborted (%s): it runs again", self.trial_id, reason)
+        self.phase, self.until_us = "between", now + round(self.params.inter_trial_s * 1e6)
+
     def _end(self, now: int) -> None:
+        self.aborts, self.next_trial_id = 0, self.trial_id + 1
         summary = summarize(self.events)
         self.records.append(TrialRecord(self.trial_id, self.plan.target, summary))
         self.ctx.metrics["trials_done"] = len(self.records)
@@ -290,7 +341,12 @@ class Trials(Service):
         if action in (T.ACTION_TRANSPORT, T.ACTION_GRASP_LIFT):
             msg.object, msg.destination = self.plan.target, list(self.plan.destination_m)
             msg.lift_height = self.params.lift_height_m if action == T.ACTION_GRASP_LIFT else 0.0
-        self.ctx.publish("TASK", msg)
+        self.task = msg
+        self._say(now)
+
+    def _say(self, now: int) -> None:
+        self.task_sent_us = now
+        self.ctx.publish("TASK", self.task)
 
     def _control(self, op: int, now: int, placement: Placement | None = None, scene: str = "", name: str = "") -> None:
         msg = msgs.sim_control_t()

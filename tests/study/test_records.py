@@ -84,3 +84,9 @@ def test_split_trials_drops_events_before_a_start_and_after_an_ending():
               TrialEvent(7_000_000, "DROP", 6.0), *events(("START", 0.0), ("SUCCESS", 3.0))]
     trials = split_trials(stream)
     assert [[e.event for e in trial] for trial in trials] == [["START", "FAILURE"], ["START", "SUCCESS"]]
+
+
+def test_split_trials_drops_an_attempt_the_rig_aborted_and_keeps_its_rerun():
+    stream = [*events(("START", 0.0), ("GRASP", 2.0), ("ABORTED", 3.0)), *events(("START", 0.0), ("SUCCESS", 4.0)),
+              *events(("START", 0.0), ("ABORTED", 1.0))]
+    assert [[e.event for e in trial] for trial in split_trials(stream)] == [["START", "SUCCESS"]]

@@ -49,14 +49,18 @@ def test_one_bin_per_bin_period_with_every_channel_and_consecutive_indices(profi
     assert {(b.num_channels, b.counts_size) for b in bins} == {(profile.n_channels, 2 * profile.n_channels)}
 
 
-def reaching_bytes(seed: int) -> list[bytes]:
+def reaching_bytes(seed: int, again: msgs.task_t | None = None) -> list[bytes]:
+    """The bins of a 2 s reach; ``again``: a TASK sent 1 s into it."""
     with Lockstep(seed=seed) as sim:
         sim.add(StillArm)
         sim.add(Subject, SubjectParams(session_seed=CALIBRATION_SEED))
         bins = []
         sim.tap("NEURAL_BINS", lambda _channel, data, now: bins.append(data))
         sim.publish("TASK", task(msgs.task_t.ACTION_REACH, HAND_M + [0.1, 0.0, 0.0]))
-        sim.run_for(2.0)
+        sim.run_for(1.0)
+        if again is not None:
+            sim.publish("TASK", again)
+        sim.run_for(1.0)
     return bins
 
 
@@ -64,6 +68,13 @@ def test_the_same_seed_gives_the_same_bins_bit_for_bit():
     first = reaching_bytes(seed=7)
     assert len(first) == 67 and reaching_bytes(seed=7) == first
     assert reaching_bytes(seed=8) != first
+
+
+def test_a_repeated_instruction_changes_nothing_and_a_new_one_starts_afresh():
+    reach = task(msgs.task_t.ACTION_REACH, HAND_M + [0.1, 0.0, 0.0])
+    assert reaching_bytes(seed=7, again=reach) == reaching_bytes(seed=7), "the repeat for a late listener"
+    reach.utime = 1_000_000  # the same reach, given anew
+    assert reaching_bytes(seed=7, again=reach) != reaching_bytes(seed=7), "a new attempt: its depth misjudged afresh"
 
 
 def test_at_rest_the_counts_are_the_baselines_whatever_the_arm_does():

@@ -10,22 +10,24 @@ from services.assist import Assist
 from services.emulator import Emulator
 from services.emulator.service import EmulatorParams
 from services.servo import Servo
+from services.servo.service import ServoParams
 from services.trials import Trials
 from services.trials.service import TrialsParams
 
 E, T = msgs.trial_event_t, msgs.task_t
-FAST = dict(settle_s=0.3, inter_trial_s=0.3)  # short pauses: the tests are about the sequence
+# Short pauses: the tests are about the sequence; and no user in these rigs to wait for.
+FAST = dict(settle_s=0.3, inter_trial_s=0.3, wait_for_user_s=0.0)
 
 
 class TrialsRig:
     """Emulator (neutral start), servo, assist (direct control) and trials; everything the trials
     service says and the emulator answers, kept in order."""
 
-    def __init__(self, emulator: bool = True, **params):
+    def __init__(self, emulator: bool = True, servo: ServoParams | None = None, **params):
         self.sim = Lockstep(seed=2)
         if emulator:
             self.sim.add(Emulator, EmulatorParams(start_pose="neutral"))
-            self.sim.add(Servo)
+            self.servo = self.sim.add(Servo, servo)
             self.sim.add(Assist)
         self.trials: Trials = self.sim.add(Trials, TrialsParams(**{**FAST, **params}))
         self.said: list[tuple[str, int, object]] = []  # (channel, utime, message)
@@ -43,6 +45,18 @@ class TrialsRig:
 
     def on(self, channel: str) -> list:
         return [msg for ch, _, msg in self.said if ch == channel]
+
+    def lose_commands_for(self, seconds: float) -> None:
+        """The servo's WAM_COMMANDs go nowhere for ``seconds``: the arm's watchdog faults."""
+        publish = self.servo.ctx.publish
+        self.servo.ctx.publish = lambda channel, msg: None if channel == "WAM_COMMAND" else publish(channel, msg)
+        self.sim.run_for(seconds)
+        self.servo.ctx.publish = publish
+
+    def instructions(self) -> list[msgs.task_t]:
+        """TASK without its repeats."""
+        tasks = self.on("TASK")
+        return [t for i, t in enumerate(tasks) if i == 0 or t.encode() != tasks[i - 1].encode()]
 
     def events(self) -> list[tuple[int, int, float, str]]:
         return [(e.trial_id, e.event, round(e.elapsed_s, 2), e.detail) for e in self.on("TRIAL_EVENT")]
@@ -75,10 +89,10 @@ def test_arat_trials_are_set_up_instructed_and_time_out_at_the_limit(rig):
     assert events == [(0, E.EVENT_START, 0.0, "arat_cube_50mm"), (0, E.EVENT_TIMEOUT, 1.5, ""),
                       (1, E.EVENT_START, 0.0, "arat_cube_50mm"), (1, E.EVENT_TIMEOUT, 1.5, "")]
     assert {e.mode for e in r.on("TRIAL_EVENT")} == {"dc"} and {e.protocol for e in r.on("TRIAL_EVENT")} == {"arat"}
-    tasks = [(t.trial_id, t.action) for t in r.on("TASK")]
+    tasks = [(t.trial_id, t.action) for t in r.instructions()]
     assert tasks == [(0, T.ACTION_REST), (0, T.ACTION_TRANSPORT), (0, T.ACTION_RETURN),
                      (1, T.ACTION_REST), (1, T.ACTION_TRANSPORT), (1, T.ACTION_RETURN), (1, T.ACTION_REST)]
-    transport = r.on("TASK")[1]
+    transport = r.instructions()[1]
     assert transport.object == "cube_50mm"
     assert transport.destination == pytest.approx([0.5, -0.5, 0.1 + 0.025]), "standing on the platform's centre"
     assert [rec.summary.outcome for rec in r.trials.records] == [E.EVENT_TIMEOUT] * 2
@@ -96,7 +110,7 @@ def test_multi_object_blocks_go_10_to_31_cm_apart_and_one_is_named(rig):
     separations = [np.linalg.norm((a - b)[:2]) for a, b in starts]
     assert len(starts) == 3 and all(0.10 <= s <= 0.31 for s in separations)
     assert len({round(s, 3) for s in separations}) == 3, "a new configuration each trial"
-    lifts = [t for t in r.on("TASK") if t.action == T.ACTION_GRASP_LIFT]
+    lifts = [t for t in r.instructions() if t.action == T.ACTION_GRASP_LIFT]
     assert len(lifts) == 3 and {t.object for t in lifts} <= {"block_yellow", "block_wood"}
     assert all(t.lift_height == pytest.approx(0.10) for t in lifts)
     ops = [c.op for c in r.on("SIM_CONTROL")][:5]
@@ -116,10 +130,10 @@ def test_box_and_blocks_puts_a_block_that_fell_off_the_table_back_left_of_the_pa
     assert -0.1 < r.position("block")[1] - r.position("partition")[1] - 0.185 < 0.07, "put back left of the partition"
     assert r.position("block")[2] == pytest.approx(0.0375, abs=0.002), "standing on the table"
     r.run_until_done(10.0)
-    assert [t.action for t in r.on("TASK")] == [T.ACTION_REST, T.ACTION_TRANSPORT, T.ACTION_REST,
+    assert [t.action for t in r.instructions()] == [T.ACTION_REST, T.ACTION_TRANSPORT, T.ACTION_REST,
                                                 T.ACTION_TRANSPORT, T.ACTION_RETURN, T.ACTION_REST]
     assert r.events() == [(0, E.EVENT_START, 0.0, "box_and_blocks"), (0, E.EVENT_TIMEOUT, 6.0, "0 transfers")]
-    transport = r.on("TASK")[1]
+    transport = r.instructions()[1]
     assert transport.destination[1] < r.position("partition")[1] and transport.destination[2] > 0.152 + 0.1
 
 
@@ -159,12 +173,81 @@ def test_a_mode_label_the_assist_contradicts_degrades_the_heartbeat(rig):
     assert host.state == msgs.heartbeat_t.STATE_DEGRADED and "the assist runs dc" in host.detail
 
 
+def test_a_trial_waits_for_the_user_and_its_instruction_is_repeated_for_one_who_starts_late(rig):
+    r = rig(trials=1, time_limit_s=3.0, wait_for_user_s=0.5, repeat_task_s=1.0)
+    r.sim.run_for(3.0)
+    host = r.sim.hosts[-1]
+    assert r.events() == [], "no START while nobody sends a USER_COMMAND"
+    assert host.state == msgs.heartbeat_t.STATE_DEGRADED and "the user is not there" in host.detail
+    r.sim.publish("USER_COMMAND", msgs.user_command_t())
+    r.sim.run_for(0.1)
+    assert [e[1] for e in r.events()] == [E.EVENT_START] and host.state == msgs.heartbeat_t.STATE_RUNNING
+    r.run_until_done(5.0)
+    transports = [(now, t) for ch, now, t in r.said if ch == "TASK" and t.action == T.ACTION_TRANSPORT]
+    assert len(transports) == 3, "given at START, then again 1 s and 2 s later, until the 3 s time-out"
+    assert [now - transports[0][0] for now, _ in transports] == [0, 1_000_000, 2_000_000]
+    assert len({t.encode() for _, t in transports}) == 1, "a repeat is the instruction unchanged, its utime too"
+
+
+def test_a_trial_the_arm_faults_in_is_aborted_and_run_again_once_the_servo_cleared_the_fault(rig):
+    r = rig(trials=1, time_limit_s=2.0, servo=ServoParams(clear_watchdog_faults=True))
+    r.sim.run_for(1.0)
+    r.lose_commands_for(0.08)
+    r.run_until_done(10.0)
+    events = r.events()
+    assert [(trial, event) for trial, event, _, _ in events] == [
+        (0, E.EVENT_START), (0, E.EVENT_ABORTED), (0, E.EVENT_START), (0, E.EVENT_TIMEOUT)], "the same trial again"
+    assert events[1][3].startswith("arm faulted: no WAM_COMMAND for")
+    assert [rec.summary.outcome for rec in r.trials.records] == [E.EVENT_TIMEOUT], "the aborted attempt is no trial"
+    assert r.trials.ctx.metrics["trials_aborted"] == 1
+    actions = [t.action for t in r.instructions()]
+    assert actions[:5] == [T.ACTION_REST, T.ACTION_TRANSPORT, T.ACTION_REST, T.ACTION_REST, T.ACTION_TRANSPORT], \
+        "told to stop at the abort, and to rest as the trial is set up again"
+
+
+def arm_state(safety: int, reason: str = "") -> msgs.wam_state_t:
+    state = msgs.wam_state_t()
+    state.safety, state.safety_reason = safety, reason
+    return state
+
+
+def test_on_hardware_an_aborted_trial_waits_for_the_operator_to_reset_the_arm(rig):
+    """In simulation the scene's reset puts the arm back too; on hardware (marks) a person resets it."""
+    r = rig(emulator=False, marks=True, trials=1, mode="ait")
+    r.trials.reader = Typed()
+    r.sim.run_for(0.5)
+    r.sim.publish("ARM_STATE", arm_state(msgs.wam_state_t.SAFETY_FAULT_VELOCITY, "J4 at 2.10 rad/s (limit 2.00)"))
+    r.sim.run_for(3.0)
+    host = r.sim.hosts[-1]
+    assert [e[1] for e in r.events()] == [E.EVENT_START, E.EVENT_ABORTED], "no start on a faulted arm"
+    assert r.events()[1][3] == "arm faulted: J4 at 2.10 rad/s (limit 2.00)"
+    assert host.state == msgs.heartbeat_t.STATE_DEGRADED and "trial 0: the arm is faulted (J4 at" in host.detail
+    r.sim.publish("ARM_STATE", arm_state(msgs.wam_state_t.SAFETY_ACTIVE))
+    r.sim.run_for(0.1)
+    assert [e[1] for e in r.events()] == [E.EVENT_START, E.EVENT_ABORTED, E.EVENT_START]
+    assert host.state == msgs.heartbeat_t.STATE_RUNNING
+
+
+def test_aborts_in_a_row_end_the_run_for_a_person_to_look(rig):
+    r = rig(trials=3, time_limit_s=2.0, max_aborts=1, servo=ServoParams(clear_watchdog_faults=True))
+    r.sim.run_for(1.0)
+    r.lose_commands_for(0.08)
+    r.sim.run_for(3.0)
+    host = r.sim.hosts[-1]
+    assert [e[1] for e in r.events()] == [E.EVENT_START, E.EVENT_ABORTED] and r.trials.done
+    assert host.state == msgs.heartbeat_t.STATE_DEGRADED and "1 aborted attempts in a row" in host.detail
+    assert r.trials.records == []
+
+
 @pytest.mark.parametrize("params, message", [
     (dict(protocol="arat", object="cube_50mm", trials=0), "trials: must be positive, not 0"),
     (dict(protocol="arat", object="cube_50mm", time_limit_s=0.0), "time_limit_s: must be positive"),
     (dict(protocol="arat", object="cube_50mm", grasp_s=float("nan")), "grasp_s: must be a duration >= 0, not nan"),
     (dict(protocol="arat", object="cube_50mm", let_go_s=-0.1), "let_go_s: must be a duration >= 0"),
     (dict(protocol="arat", object="cube_500mm"), "object: no ARAT scene for 'cube_500mm'"),
+    (dict(protocol="arat", object="cube_50mm", repeat_task_s=0.0), "repeat_task_s: must be positive"),
+    (dict(protocol="arat", object="cube_50mm", max_aborts=0), "max_aborts: must be positive"),
+    (dict(protocol="arat", object="cube_50mm", wait_for_user_s=-1.0), "wait_for_user_s: must be a duration >= 0"),
 ])
 def test_parameters_it_cannot_use_are_refused(params, message):
     with pytest.raises(ParamError, match=message):
