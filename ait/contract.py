@@ -43,6 +43,7 @@ CHANNELS: dict[str, Channel] = _channels(
     Channel("TASK", msgs.task_t, None, "the experimenter's instruction to the subject"),
     Channel("TRIAL_EVENT", msgs.trial_event_t, None, "trial start, grasp, drop, transfer, success, timeout"),
     Channel("HEARTBEAT", msgs.heartbeat_t, 1.0, "liveness, rates, lateness, rejects of every service"),
+    Channel("OPERATOR", msgs.operator_command_t, None, "a person's requests to the rig: reset the arm's fault"),
 )
 
 

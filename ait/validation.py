@@ -40,6 +40,7 @@ MAX_JOINT_TORQUE_N_M = 600.0  # the strongest motor's, J2's 60 N m
 MAX_WRIST_FORCE_N = 2000.0  # per axis
 MAX_WRIST_TORQUE_N_M = 200.0  # per axis
 MAX_STRING_CHARS = 4096  # any string field (a heartbeat's detail lists every service's problem)
+MAX_OPERATOR_NAME_CHARS = 64
 SERVICE_NAME = re.compile(r"[a-z][a-z0-9_]{0,39}")  # what a service's name looks like (services.NAMES)
 
 
@@ -188,6 +189,7 @@ _ASSIST_HAND = _enum_values(msgs.assist_status_t, "HAND_")
 _ACTIONS = _enum_values(msgs.task_t, "ACTION_")
 _EVENTS = _enum_values(msgs.trial_event_t, "EVENT_")
 _HEARTBEAT_STATES = _enum_values(msgs.heartbeat_t, "STATE_")
+_OPERATOR_OPS = _enum_values(msgs.operator_command_t, "OP_")
 _MOTOR_MAX_RAD = (INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, SPREAD_MAX_RAD)
 _MODE_POSITION, _MODE_VELOCITY = msgs.hand_command_t.MODE_POSITION, msgs.hand_command_t.MODE_VELOCITY
 _TARGET_POSE, _HAND_PRESET = msgs.servo_target_t.TARGET_POSE, msgs.servo_target_t.HAND_PRESET
@@ -359,6 +361,11 @@ def _heartbeat(m: msgs.heartbeat_t) -> None:
     check(SERVICE_NAME.fullmatch(m.name) is not None, "name not a service name")
 
 
+def _operator_command(m: msgs.operator_command_t) -> None:
+    _enum(m.op, _OPERATOR_OPS, "op")
+    check(len(m.operator_name) <= MAX_OPERATOR_NAME_CHARS, "operator_name too long")
+
+
 _RULES: dict[type, Callable] = {
     msgs.wam_state_t: _wam_state,
     msgs.wam_command_t: _wam_command,
@@ -378,4 +385,5 @@ _RULES: dict[type, Callable] = {
     msgs.task_t: _task,
     msgs.trial_event_t: _trial_event,
     msgs.heartbeat_t: _heartbeat,
+    msgs.operator_command_t: _operator_command,
 }

@@ -1,4 +1,4 @@
-"""``ait rig up | config | check``: the rig without Docker, started from the same ``compose.yaml``.
+"""``ait rig up | config | soak | check | reset``: the rig without Docker, started from the same ``compose.yaml``.
 
 ``ait rig up`` gives every service one rig config: the file (``--config``, else ``$AIT_RIG_CONFIG``,
 else ``config/rig.yaml`` beside the compose file) with the ``--set`` overrides applied, checked
@@ -32,6 +32,7 @@ from ait.rig.config import CONFIG_ENV, RigConfig, running
 from ait.runtime.cli import add_rig_args
 from ait.runtime.params import ParamError
 from ait.runtime.transport import LcmUnavailable, bus_url, check_bus
+from ait.tools.operator import add_reset_parser
 
 REPO = Path(__file__).resolve().parents[2]
 REPO_COMPOSE_FILE = REPO / "compose.yaml"
@@ -79,6 +80,8 @@ def add_parser(subparsers) -> None:
                                               "how to fix it when it does not")
     check.add_argument("--url", help="LCM URL (default: $LCM_DEFAULT_URL, else the rig's)")
     check.set_defaults(func=lambda args: 0 if bus_works(args.url) else 1)
+
+    add_reset_parser(commands)
 
 
 def up_command(args) -> int:

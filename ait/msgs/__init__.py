@@ -12,6 +12,7 @@ from .hand_state_t import hand_state_t as hand_state_t
 from .heartbeat_t import heartbeat_t as heartbeat_t
 from .neural_bins_t import neural_bins_t as neural_bins_t
 from .objects_t import objects_t as objects_t
+from .operator_command_t import operator_command_t as operator_command_t
 from .reject_count_t import reject_count_t as reject_count_t
 from .servo_target_t import servo_target_t as servo_target_t
 from .sim_control_t import sim_control_t as sim_control_t

@@ -10,6 +10,10 @@ cut at the workspace box and turned into joint velocities by damped least square
 nullspace objectives and the compliant yield added; the joint limits shape the result, which is
 integrated into the joint reference; a joint-velocity PI loop with gravity compensation makes the
 arm follow, and stalled joints let go. The algorithms live in their own modules; this one wires them.
+
+A faulted arm is cleared by the command's ``reset_fault``: for a watchdog fault by the servo itself
+where ``clear_watchdog_faults`` allows, for any fault at an operator's request (OPERATOR,
+``ait rig reset``); either way the arm is taken up from where it is.
 """
 
 from dataclasses import dataclass
@@ -30,6 +34,8 @@ from services.servo.params import ServoParams
 from services.servo.payload import Payload
 from services.servo.task_space import joint_velocities
 
+WAM = msgs.wam_state_t
+FAULTS = (WAM.SAFETY_FAULT_VELOCITY, WAM.SAFETY_FAULT_TIMEOUT, WAM.SAFETY_FAULT_TORQUE)
 CONTROL_PERIOD_S = 0.002  # WAM_STATE's period: the first step's dt
 # a state further from the last than the arm's watchdog (50 ms: it has faulted meanwhile, and is
 # taken up again from where it is), or not after it (a spoofed or replayed stamp), moves the
@@ -47,6 +53,7 @@ class Servo(Service):
         Input("WAM_STATE", "on_wam_state"),
         Input("WAM_FT", "on_wam_ft"),
         Input("HAND_STATE", "on_hand_state"),
+        Input("OPERATOR", "on_operator"),
     )
     outputs = ("WAM_COMMAND", "HAND_COMMAND")
     periodic = (Periodic("publish_hand", hz=50.0),)
@@ -79,8 +86,11 @@ class Servo(Service):
         self.qd_command = self.goal_position = self.goal_rotation = None
         self.last_state_us: int | None = None
         self.last_step: _Step | None = None
+        self.arm_fault = ""  # the arm's safety_reason while it is faulted
+        self.operator_reset = ""  # who asked for the fault to be cleared, until the arm is back
+        self.clearing = ""  # the metric that counts the clearing under way
         self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0, nonfinite_torques=0,
-                                state_gaps=0, watchdog_faults_cleared=0)
+                                state_gaps=0, watchdog_faults_cleared=0, operator_resets=0)
 
     # --- inputs -------------------------------------------------------------------------------------
 
@@ -108,6 +118,13 @@ class Servo(Service):
     def on_hand_state(self, msg: msgs.hand_state_t, now: int) -> None:
         if self.arm_flange_rotation is not None:  # the F/T cannot be read in the world before the arm is
             self.payload.update(msg, world_force(self.sensor_force, self.arm_flange_rotation))
+
+    def on_operator(self, msg: msgs.operator_command_t, now: int) -> None:
+        if not self.arm_fault:
+            self.ctx.log.info("servo: %s asks to reset the arm's fault, but the arm is not faulted", msg.operator_name)
+            return
+        self.ctx.log.warning("servo: %s resets the arm's fault (%s)", msg.operator_name, self.arm_fault)
+        self.operator_reset = msg.operator_name
 
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
         # the arm's own sampling interval, not the arrivals' (which jitter with the bus and the
@@ -140,9 +157,7 @@ class Servo(Service):
         command.cause_utime = self.target.cause_utime if self.target else 0
         command.state_utime = msg.utime
         command.torque = torque.tolist()
-        if msg.safety == msgs.wam_state_t.SAFETY_FAULT_TIMEOUT and self.params.clear_watchdog_faults:
-            command.reset_fault = True  # the arm goes idle, and follows the next command (anchored at it)
-            self.ctx.metrics["watchdog_faults_cleared"] += 1
+        command.reset_fault = self._clears_fault(msg)  # the arm goes idle, and follows the next command
         self.ctx.publish("WAM_COMMAND", command)
 
     def publish_hand(self, now: int, dt: float) -> None:
@@ -202,7 +217,26 @@ class Servo(Service):
         self.goal_position = TRANSLATION.moved(self.goal_position, displacement[:3])
         self.goal_rotation = ROTATION.moved(self.goal_rotation, displacement[3:])
 
+    def _clears_fault(self, msg: msgs.wam_state_t) -> bool:
+        """Whether this command clears the arm's fault; every command does until the arm is back
+        (a target's redone step replaces the command that carried it)."""
+        if msg.safety not in FAULTS:
+            return False
+        if self.operator_reset:
+            self.clearing = "operator_resets"
+        elif msg.safety == WAM.SAFETY_FAULT_TIMEOUT and self.params.clear_watchdog_faults:
+            self.clearing = "watchdog_faults_cleared"
+        else:
+            return False
+        return True
+
     def _report_arm(self, msg: msgs.wam_state_t) -> None:
+        fault = msg.safety_reason if msg.safety in FAULTS else ""
+        if self.arm_fault and not fault:  # the arm is back
+            if self.clearing:
+                self.ctx.metrics[self.clearing] += 1
+            self.clearing = self.operator_reset = ""
+        self.arm_fault = fault
         if msg.safety_reason:
             self.ctx.set_state(msgs.heartbeat_t.STATE_DEGRADED, f"arm faulted: {msg.safety_reason}")
         else:

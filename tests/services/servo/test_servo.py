@@ -298,18 +298,37 @@ def _commands_lost_for(rig, seconds: float) -> None:
     rig.servo.ctx.publish = publish
 
 
+def operator_reset() -> msgs.operator_command_t:
+    request = msgs.operator_command_t()
+    request.op, request.operator_name = msgs.operator_command_t.OP_RESET_FAULT, "tester@rig"
+    return request
+
+
 @pytest.mark.parametrize("clear", [True, False])
-def test_a_watchdog_fault_is_cleared_and_the_arm_taken_back_where_the_policy_allows(servo_rig, clear):
+def test_a_watchdog_fault_is_cleared_by_the_servo_where_the_policy_allows_else_by_the_operator(servo_rig, clear):
     rig = servo_rig(ServoParams(clear_watchdog_faults=clear))
     rig.drive(lambda t: target(), 0.3)
-    held = grasp(rig.last())[:3, 3]
     _commands_lost_for(rig, 0.08)
     assert rig.last().safety == msgs.wam_state_t.SAFETY_FAULT_TIMEOUT
-    rig.drive(lambda t: target(), 0.5)
+    sagged = grasp(rig.last())[:3, 3]
     if not clear:
+        rig.drive(lambda t: target(), 0.5)
         assert rig.last().safety == msgs.wam_state_t.SAFETY_FAULT_TIMEOUT, "left to the operator"
-        return
-    assert rig.last().safety == ACTIVE and rig.servo.ctx.metrics["watchdog_faults_cleared"] >= 1
-    assert np.linalg.norm(grasp(rig.last())[:3, 3] - held) < 0.01, "taken back where it sagged to (3 mm here)"
+        sagged = grasp(rig.last())[:3, 3]
+        rig.sim.publish("OPERATOR", operator_reset())
+    rig.drive(lambda t: target(), 0.5)
+    metrics = rig.servo.ctx.metrics
+    assert rig.last().safety == ACTIVE
+    assert (metrics["watchdog_faults_cleared"], metrics["operator_resets"]) == ((1, 0) if clear else (0, 1))
+    assert np.linalg.norm(grasp(rig.last())[:3, 3] - sagged) < 0.01, "taken back where it sagged to (3 mm here)"
     torques = np.array([c.torque for c in rig.rig.received["WAM_COMMAND"][-240:]])
     assert np.abs(np.diff(torques, axis=0)).max() < 2.0, "bumpless: no jump in the commanded torques"
+
+
+def test_an_operator_reset_of_an_arm_that_is_not_faulted_does_nothing(servo_rig):
+    rig = servo_rig(ServoParams())
+    rig.drive(lambda t: target(), 0.2)
+    rig.sim.publish("OPERATOR", operator_reset())
+    rig.drive(lambda t: target(), 0.2)
+    assert not any(c.reset_fault for c in rig.rig.received["WAM_COMMAND"])
+    assert rig.servo.ctx.metrics["operator_resets"] == 0 and rig.last().safety == ACTIVE
