@@ -83,6 +83,18 @@ services:
       start_period: 10s
       retries: 3
 
+  servo_standby:
+    <<: [*service, *realtime]
+    # the same servo, listening: it takes the arm, as it moves, when the servo's commands stop
+    # reaching it (a crash), well within the arm's watchdog; the restarted servo then stands by
+    command: ["ait", "run", "servo_standby"]
+    healthcheck:
+      test: ["CMD", "ait", "health", "servo_standby", "--timeout-s", "3"]
+      interval: 30s
+      timeout: 10s
+      start_period: 10s
+      retries: 3
+
   assist:
     <<: [*service, *realtime]
     # USER_COMMAND to SERVO_TARGET, once per command, with autonomy infused teleoperation

@@ -8,12 +8,14 @@
 
 seed: 0                 # each service's random stream derives from it, as in a lockstep rig
 objects_from: vision    # OBJECTS from the camera and perception; ground_truth: the sim_objects stand-in
-services: [emulator, servo, assist, subject, decoder, trials, monitor]
+services: [emulator, servo, servo_standby, assist, subject, decoder, trials, monitor]
 
 emulator:
   start_pose: neutral   # where the arm starts, and where the experimenter's resets put it (the paper's)
 servo:
   clear_watchdog_faults: true   # a simulated arm is taken back after a watchdog fault (a restarted servo); hardware: the operator's call
+servo_standby:
+  clear_watchdog_faults: true   # the standby takes the arm before the watchdog faults; if it faulted all the same, as the servo
 assist:
   mode: ait             # autonomy infused teleoperation; dc: the user's velocities as they are
 decoder:

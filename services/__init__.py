@@ -12,8 +12,8 @@ from ait.config_error import ConfigError
 from ait.runtime.service import Service
 
 # In the rig's start order, which is also the order in which lockstep breaks ties between services.
-NAMES = ("emulator", "servo", "assist", "camera", "perception", "sim_objects", "subject", "decoder", "teleop",
-         "trials", "calibration", "monitor")
+NAMES = ("emulator", "servo", "servo_standby", "assist", "camera", "perception", "sim_objects", "subject", "decoder",
+         "teleop", "trials", "calibration", "monitor")
 
 
 class UnknownService(ConfigError):
@@ -31,6 +31,8 @@ def load(name: str) -> type[Service]:
             from services.emulator import Emulator as service
         case "servo":
             from services.servo import Servo as service
+        case "servo_standby":
+            from services.servo import StandbyServo as service
         case "assist":
             from services.assist import Assist as service
         case "camera":

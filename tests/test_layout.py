@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from services import NAMES
+from services import NAMES, load
 
 REPO = Path(__file__).resolve().parents[1]
 REGISTRY = REPO / "services" / "__init__.py"
@@ -68,7 +68,7 @@ def test_the_platform_builds_lockstep_rigs_only_in_compose(path):
 
 def test_the_registry_imports_every_service_by_a_statement_a_walker_sees():
     imported = {service_of(m) for m in imported_modules(REGISTRY)}
-    assert imported - {None} == set(NAMES)
+    assert imported - {None} == {service_of(load(name).__module__) for name in NAMES}, "servo_standby: servo's"
 
 
 def test_ait_run_monitor_loads_neither_pybullet_nor_open3d():

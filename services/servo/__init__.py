@@ -1,3 +1,3 @@
-from services.servo.service import Servo
+from services.servo.service import Servo, StandbyServo
 
-__all__ = ["Servo"]
+__all__ = ["Servo", "StandbyServo"]

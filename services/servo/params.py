@@ -2,8 +2,9 @@
 
 from dataclasses import dataclass
 
-from ait.runtime import param
+from ait.runtime import ParamError, param
 
+MAX_TAKEOVER_S = 0.04  # the arm's watchdog is 50 ms
 Joints = tuple[float, float, float, float, float, float, float]
 
 
@@ -58,3 +59,19 @@ class ServoParams:
                                                "restarted, or its host stalled) and take the arm back from "
                                                "where it is; a velocity or torque fault is left to the operator. "
                                                "A rig's policy: the simulated rig sets it")
+    # standby
+    standby: bool = param(False, "a standby servo: it takes the arm only when the active servo's commands stop "
+                                 "reaching it, and steps back for another servo's (services/servo/role.py)")
+    takeover_after_s: float = param(0.02, "a servo not commanding takes the arm once the applied command is "
+                                          "this old (well within the arm's 50 ms watchdog)")
+
+    def __post_init__(self):
+        if not 0.0 < self.takeover_after_s <= MAX_TAKEOVER_S:
+            raise ParamError(f"must be within (0, {MAX_TAKEOVER_S}] s, so that the arm's watchdog does not fault "
+                             f"first, not {self.takeover_after_s}", "takeover_after_s")
+
+
+@dataclass(frozen=True)
+class StandbyServoParams(ServoParams):
+    standby: bool = param(True, "the rig's standby servo: it takes the arm only when the active servo's commands "
+                                "stop reaching it")

@@ -13,7 +13,9 @@ arm follow, and stalled joints let go. The algorithms live in their own modules;
 
 A faulted arm is cleared by the command's ``reset_fault``: for a watchdog fault by the servo itself
 where ``clear_watchdog_faults`` allows, for any fault at an operator's request (OPERATOR,
-``ait rig reset``); either way the arm is taken up from where it is.
+``ait rig reset``); either way the arm is taken up from where it is. A standby servo beside the
+active one (``standby``, the rig's ``servo_standby``) listens, and takes the arm up from where it is,
+moving as it moves, when the active one's commands stop (:mod:`.role`).
 """
 
 from dataclasses import dataclass
@@ -30,8 +32,9 @@ from services.servo.hand import hand_motors
 from services.servo.joint_control import JointLoop, StallDetector
 from services.servo.limits import clip_to_box, clip_to_joint_range, limit_acceleration, scale_to_speed_limits
 from services.servo.nullspace import away_from_table, toward_pose
-from services.servo.params import ServoParams
+from services.servo.params import ServoParams, StandbyServoParams
 from services.servo.payload import Payload
+from services.servo.role import Role
 from services.servo.task_space import joint_velocities
 
 WAM = msgs.wam_state_t
@@ -89,8 +92,10 @@ class Servo(Service):
         self.arm_fault = ""  # the arm's safety_reason while it is faulted
         self.operator_reset = ""  # who asked for the fault to be cleared, until the arm is back
         self.clearing = ""  # the metric that counts the clearing under way
+        self.role = Role(p.standby, round(p.takeover_after_s * 1e6))
         self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0, nonfinite_torques=0,
-                                state_gaps=0, watchdog_faults_cleared=0, operator_resets=0)
+                                state_gaps=0, watchdog_faults_cleared=0, operator_resets=0, commanding=0,
+                                takeovers=0, stepped_back=0)
 
     # --- inputs -------------------------------------------------------------------------------------
 
@@ -127,6 +132,9 @@ class Servo(Service):
         self.operator_reset = msg.operator_name
 
     def on_wam_state(self, msg: msgs.wam_state_t, now: int) -> None:
+        if not self._commands(msg):
+            self.last_state_us, self.last_step = msg.utime, None
+            return
         # the arm's own sampling interval, not the arrivals' (which jitter with the bus and the
         # scheduler): the reference moves with the time the arm moved in
         dt = CONTROL_PERIOD_S if self.last_state_us is None else (msg.utime - self.last_state_us) / 1e6
@@ -159,8 +167,11 @@ class Servo(Service):
         command.torque = torque.tolist()
         command.reset_fault = self._clears_fault(msg)  # the arm goes idle, and follows the next command
         self.ctx.publish("WAM_COMMAND", command)
+        self.role.sent_command(utime)
 
     def publish_hand(self, now: int, dt: float) -> None:
+        if not self.role.commanding:
+            return
         motors = hand_motors(None if self._stopping(now) else self.target, self.description.hand.inner.velocity_rad_s)
         command = msgs.hand_command_t()
         command.utime = now
@@ -217,6 +228,17 @@ class Servo(Service):
         self.goal_position = TRANSLATION.moved(self.goal_position, displacement[:3])
         self.goal_rotation = ROTATION.moved(self.goal_rotation, displacement[3:])
 
+    def _commands(self, msg: msgs.wam_state_t) -> bool:
+        """Whether this servo commands the arm at this state; taking it, from where and as it moves."""
+        change = self.role.update(msg.utime, msg.command_utime)
+        if change:
+            self.ctx.log.warning("%s: %s", self.name, change)
+            self.ctx.metrics["takeovers" if self.role.commanding else "stepped_back"] += 1
+            self.ctx.metrics["commanding"] = int(self.role.commanding)
+            if self.role.commanding and msg.command_utime:  # from another servo: go on as the arm moves
+                self._anchor(np.array(msg.position), np.array(msg.velocity))
+        return self.role.commanding
+
     def _clears_fault(self, msg: msgs.wam_state_t) -> bool:
         """Whether this command clears the arm's fault; every command does until the arm is back
         (a target's redone step replaces the command that carried it)."""
@@ -257,9 +279,9 @@ class Servo(Service):
         self.goal_position, self.goal_rotation = step.goal_position, step.goal_rotation
         self.stall = step.stall.copy()
 
-    def _anchor(self, q: np.ndarray) -> None:
-        """Reference, goal and commanded velocity set to the measured arm at rest."""
-        self.q_ref, self.qd_command = q.copy(), np.zeros(7)
+    def _anchor(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
+        """Reference, goal and commanded velocity set to the measured arm, at rest unless ``qd``."""
+        self.q_ref, self.qd_command = q.copy(), np.zeros(7) if qd is None else qd.copy()
         pose = grasp_pose(self.description, q)
         self.goal_position, self.goal_rotation = pose[:3, 3], pose[:3, :3]
 
@@ -273,6 +295,13 @@ class Servo(Service):
                 raise ValueError(f"pose target {np.round(msg.position, 3).tolist()} is {outside:.3f} m outside "
                                  f"the workspace box")
         return find_profile(msg.compliance_profile or self.params.default_profile)
+
+
+class StandbyServo(Servo):
+    """The same servo, waiting beside the active one to take the arm when its commands stop."""
+
+    name = "servo_standby"
+    Params = StandbyServoParams
 
 
 @dataclass(frozen=True)
