@@ -1,4 +1,5 @@
-"""``ait rig up | config | soak | check | reset``: the rig without Docker, started from the same ``compose.yaml``.
+"""``ait rig up | config | soak | chaos | check | reset``: the rig without Docker, started from the
+same ``compose.yaml``.
 
 ``ait rig up`` gives every service one rig config: the file (``--config``, else ``$AIT_RIG_CONFIG``,
 else ``config/rig.yaml`` beside the compose file) with the ``--set`` overrides applied, checked
@@ -24,6 +25,8 @@ import yaml
 from ait.bci.population import PROFILES
 from ait.calibration.quick import write_quick_decoder
 from ait.config_error import EXIT_CONFIG
+from ait.launcher.chaos import KILLED
+from ait.launcher.chaos import chaos as chaos_rig
 from ait.launcher.compose import ComposeError, ServiceSpec, load_compose
 from ait.launcher.soak import ARAT_OBJECTS
 from ait.launcher.soak import soak as soak_rig
@@ -75,6 +78,16 @@ def add_parser(subparsers) -> None:
     soak.add_argument("--url", help="LCM URL to listen on (default: $LCM_DEFAULT_URL, else the rig's)")
     add_rig_args(soak)
     soak.set_defaults(func=lambda args: soak_rig(args, args.file or default_compose_file()))
+
+    chaos = commands.add_parser("chaos", help="kill each service of a rig of its own in turn while the arm moves, "
+                                              "and report time to stop, motion, faults and restarts")
+    chaos.add_argument("--repeats", type=int, default=5, help="kills of each service (default 5)")
+    chaos.add_argument("--services", type=_names, default=KILLED, metavar="A,B",
+                       help=f"services to kill, in turn (default {','.join(KILLED)}; servo: the one commanding)")
+    chaos.add_argument("--rig-id", type=int, default=7, help="the chaos rig's own id (AIT_RIG_ID; default 7)")
+    chaos.add_argument("--file", type=Path, help="compose file (default: ./compose.yaml, else the repo's)")
+    add_rig_args(chaos)
+    chaos.set_defaults(func=lambda args: chaos_rig(args, args.file or default_compose_file()))
 
     check = commands.add_parser("check", help="check that LCM carries messages on this host, and say "
                                               "how to fix it when it does not")
