@@ -1,7 +1,9 @@
 """``ait rig chaos``: the real-time rig's services killed in turn while the arm moves, and what each
 death cost: how fast the hand stopped (a dead assist, decoder or subject must stop it within
 300 ms), how far it went meanwhile, what faulted, and how long the launcher took to have the
-service running again.
+service running again; then storms of malformed and of absurd messages on every channel
+(:mod:`ait.tools.storm`), and what they cost: crashes, handler errors, arm faults, and the share of
+the messages sent on each service's inputs that its heartbeats report refused.
 
 The rig is ``ait rig up`` with the experimenter running trials for as long as the chaos lasts, on a
 rig id of its own (``--rig-id``), so it does not disturb a rig already up. Each case waits until the
@@ -23,15 +25,21 @@ from pathlib import Path
 import numpy as np
 
 from ait import msgs
+from ait.contract import CHANNELS
 from ait.launcher.soak import Interrupted, _stopped_by_signals, session_cpu_s
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
+from ait.runtime.codecs import codec
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm, rig_url
 from ait.tools.health import HEALTHY_STATES, wait_until_running
+from ait.tools.storm import storm
+from ait.validation import InvalidMessage, validator
+from services import NAMES, load
 
 KILLED = ("servo", "assist", "decoder", "subject", "perception", "camera", "trials", "monitor",
           "emulator")
+CASES = ("kill", "malformed", "absurd")
 UPSTREAM = ("assist", "decoder", "subject")  # whose death must stop the hand (the servo's: the standby goes on)
 STOP_WITHIN_S = 0.3
 MOVING_M_S = 0.03  # a case starts once the hand moves this fast
@@ -42,6 +50,8 @@ MOTION_SPAN_S = 0.5  # the hand's path this long after the kill
 MOTION_TIMEOUT_S = 90.0  # for the hand to move before a case
 RESTART_TIMEOUT_S = 60.0
 START_TIMEOUT_S = 180.0
+STORM_BATCH_S = 0.01  # a storm is sent in batches this far apart
+HEARTBEAT_WAIT_S = 2.5  # after a storm, for every service's heartbeat to count all of it
 WAM = msgs.wam_state_t
 FAULTS = (WAM.SAFETY_FAULT_VELOCITY, WAM.SAFETY_FAULT_TIMEOUT, WAM.SAFETY_FAULT_TORQUE)
 
@@ -88,6 +98,19 @@ class Case:
     speed_at_kill_m_s: float
 
 
+def checked(channel: str, data: bytes):
+    """The message, decoded and validated as the runtime does, or None (a storm's)."""
+    msg_type = CHANNELS[channel].type
+    msg = codec(msg_type).decode(data)
+    if msg is None:
+        return None
+    try:
+        validator(msg_type)(msg)
+    except InvalidMessage:
+        return None
+    return msg
+
+
 # --- the rig, listened to -------------------------------------------------------------------------------
 
 @dataclass
@@ -98,6 +121,7 @@ class Listener:
     states: list[tuple[int, np.ndarray, int, str]] = field(default_factory=list)  # utime, hand, safety, reason
     beats: dict[str, msgs.heartbeat_t] = field(default_factory=dict)
     first_healthy: dict[tuple[str, int], float] = field(default_factory=dict)  # (name, pid) -> monotonic s
+    faults: list[tuple[int, str]] = field(default_factory=list)  # (utime, reason) as each fault began
     aborted: int = 0
     ended: int = 0
     handler_errors: dict[str, int] = field(default_factory=lambda: defaultdict(int))
@@ -107,15 +131,25 @@ class Listener:
         self.lc.subscribe("WAM_STATE", self._on_state)
         self.lc.subscribe("HEARTBEAT|TRIAL_EVENT", self._on_message)
 
-    def _on_state(self, _channel, data) -> None:
-        state = WAM.decode(data)
+    def _on_state(self, channel, data) -> None:
+        state = checked(channel, data)
+        if state is None:  # a storm's
+            return
         hand = grasp_pose(self.description, np.array(state.position))[:3, 3]
         self.states.append((state.utime, hand, state.safety, state.safety_reason))
         del self.states[:-5000]  # the last 10 s
+        if state.safety in FAULTS and (not self.faults or self.faults[-1][1] != state.safety_reason):
+            self.faults.append((state.utime, state.safety_reason))
+
+    def faults_since(self, utime: int) -> list[str]:
+        return sorted({reason for at, reason in self.faults if at >= utime})
 
     def _on_message(self, channel, data) -> None:
+        msg = checked(channel, data)
+        if msg is None:
+            return
         if channel == "HEARTBEAT":
-            beat = msgs.heartbeat_t.decode(data)
+            beat = msg
             previous = self.beats.get(beat.name)
             if previous is not None and previous.pid == beat.pid:
                 self.handler_errors[beat.name] += beat.handler_errors - previous.handler_errors
@@ -123,7 +157,7 @@ class Listener:
             if beat.state in HEALTHY_STATES:
                 self.first_healthy.setdefault((beat.name, beat.pid), time.monotonic())
         else:
-            event = msgs.trial_event_t.decode(data)
+            event = msg
             self.aborted += event.event == msgs.trial_event_t.EVENT_ABORTED
             self.ended += event.event in (msgs.trial_event_t.EVENT_SUCCESS, msgs.trial_event_t.EVENT_FAILURE,
                                           msgs.trial_event_t.EVENT_TIMEOUT)
@@ -183,11 +217,68 @@ def kill_case(listener: Listener, name: str) -> Case | str:
     os.kill(beat.pid, signal.SIGKILL)
     listener.spin(WATCH_S)
     t_us, position = listener.samples()
-    after = [s for s in listener.states if s[0] >= kill_us]
-    faults = sorted({reason for _, _, safety, reason in after if safety in FAULTS})
+    faults = listener.faults_since(kill_us)
     restart = listener.restarted_s(name, beat.pid, kill_monotonic, RESTART_TIMEOUT_S)
     return Case(name, time_to_stop_s(t_us, speeds(t_us, position), kill_us), path_after_m(t_us, position, kill_us),
                 faults, restart, speed)
+
+
+@dataclass
+class Storm:
+    """One storm and what it cost."""
+
+    kind: str
+    sent: dict[str, int]  # per channel
+    refused_share: dict[tuple[str, str], float]  # (service, input channel) -> refused / sent
+    crashed: list[str]
+    handler_errors: int
+    faults: list[str]
+    refused_heartbeats: float  # the monitor's count of heartbeats with unregistered names
+    rate_hz: float
+
+
+def _rejects(beat: msgs.heartbeat_t) -> dict[str, int]:
+    counts = defaultdict(int)
+    for reject in beat.rejects:
+        counts[reject.channel] += reject.count
+    return counts
+
+
+def _metric(beat: msgs.heartbeat_t | None, name: str) -> float:
+    return dict(zip(beat.metric_names, beat.metric_values)).get(name, 0.0) if beat is not None else 0.0
+
+
+def storm_case(listener: Listener, kind: str, count: int, rate_hz: float, seed: int) -> Storm:
+    """``count`` messages of ``kind`` at ``rate_hz`` round every channel, while the trials go on."""
+    before = dict(listener.beats)
+    errors_before = sum(listener.handler_errors.values())
+    sent: dict[str, int] = defaultdict(int)
+    started, started_us = time.monotonic(), wall_utime()
+    batch = max(1, round(rate_hz * STORM_BATCH_S))
+    for index, (channel, payload) in enumerate(storm(kind, count, np.random.default_rng(seed))):
+        listener.lc.publish(channel, payload)
+        sent[channel] += 1
+        if index % batch == batch - 1:
+            wait = started + (index + 1) / rate_hz - time.monotonic()
+            listener.spin(max(wait, 0.0)) if wait > 0 else listener.lc.handle_timeout(0)
+    rate = count / (time.monotonic() - started)
+    listener.spin(HEARTBEAT_WAIT_S)
+    after = listener.beats
+    shares = {}
+    for name, old in before.items():
+        new = after.get(name)
+        if new is None or new.pid != old.pid or name not in NAMES:
+            continue
+        old_rejects, new_rejects = _rejects(old), _rejects(new)
+        for channel in {i.channel for i in load(name).inputs}:
+            if sent.get(channel):
+                shares[name, channel] = (new_rejects[channel] - old_rejects[channel]) / sent[channel]
+    crashed = sorted(name for name, old in before.items() if name in after and after[name].pid != old.pid)
+    faults = listener.faults_since(started_us)
+    refused = (_metric(after.get("monitor"), "heartbeats_refused")
+               - _metric(before.get("monitor"), "heartbeats_refused"))
+    return Storm(kind, dict(sent), shares, crashed, sum(listener.handler_errors.values()) - errors_before, faults,
+                 refused, rate)
 
 
 # --- the report ---------------------------------------------------------------------------------------------
@@ -224,6 +315,20 @@ def report(cases: list[Case], skipped: list[str], listener: Listener) -> str:
     return "\n".join(lines) + "\n"
 
 
+REFUSED_AT_LEAST = 0.95
+
+
+def storm_report(result: Storm) -> str:
+    worst = sorted(result.refused_share.items(), key=lambda item: item[1])[:3]
+    below = [key for key, share in result.refused_share.items() if share < REFUSED_AT_LEAST]
+    return (f"storm of {result.kind} messages: {sum(result.sent.values())} sent at {result.rate_hz:.0f}/s over "
+            f"{len(result.sent)} channels; crashes: {', '.join(result.crashed) or 'none'}; handler errors: "
+            f"{result.handler_errors}; arm faults: {', '.join(result.faults) or 'none'}; refused on each service's "
+            f"inputs: lowest " + ", ".join(f"{share:.1%} ({name} {channel})" for (name, channel), share in worst)
+            + f"; {len(below)} of {len(result.refused_share)} inputs under {REFUSED_AT_LEAST:.0%}"
+            + f"; heartbeats the monitor refused: {result.refused_heartbeats:.0f}\n")
+
+
 def chaos(args, compose_path: Path) -> int:
     """Every service of ``args.services`` killed ``args.repeats`` times mid-motion; the report."""
     url = rig_url(args.rig_id)
@@ -243,11 +348,13 @@ def chaos(args, compose_path: Path) -> int:
             wait_until_running(args.services, START_TIMEOUT_S, url, alive=lambda: launcher.poll() is None)
             listener.spin(5.0)
             started_cpu_s, started = session_cpu_s(launcher.pid), time.monotonic()
-            for _ in range(args.repeats):
+            for _ in range(args.repeats if "kill" in args.cases else 0):
                 for name in args.services:
                     case = kill_case(listener, name)
                     (cases.append if isinstance(case, Case) else skipped.append)(case)
                     print(f"chaos: {describe(case)}", file=sys.stderr, flush=True)
+            storms = [storm_case(listener, kind, args.storm_messages, args.storm_rate, seed)
+                      for seed, kind in enumerate(kind for kind in ("malformed", "absurd") if kind in args.cases)]
             cores = (session_cpu_s(launcher.pid) - started_cpu_s) / (time.monotonic() - started)
         except RuntimeError as error:
             print(f"ait rig chaos: {error}; the rig's output: {output}", file=sys.stderr)
@@ -258,7 +365,10 @@ def chaos(args, compose_path: Path) -> int:
         finally:
             os.killpg(launcher.pid, signal.SIGTERM)
             launcher.wait(30)
-    print(report(cases, skipped, listener), end="")
+    if cases or skipped:
+        print(report(cases, skipped, listener), end="")
+    for result in storms:
+        print(storm_report(result), end="")
     print(f"the whole rig meanwhile: {cores:.2f} cores; its output: {output}")
     return 0
 

@@ -25,7 +25,7 @@ import yaml
 from ait.bci.population import PROFILES
 from ait.calibration.quick import write_quick_decoder
 from ait.config_error import EXIT_CONFIG
-from ait.launcher.chaos import KILLED
+from ait.launcher.chaos import CASES, KILLED
 from ait.launcher.chaos import chaos as chaos_rig
 from ait.launcher.compose import ComposeError, ServiceSpec, load_compose
 from ait.launcher.soak import ARAT_OBJECTS
@@ -84,6 +84,10 @@ def add_parser(subparsers) -> None:
     chaos.add_argument("--repeats", type=int, default=5, help="kills of each service (default 5)")
     chaos.add_argument("--services", type=_names, default=KILLED, metavar="A,B",
                        help=f"services to kill, in turn (default {','.join(KILLED)}; servo: the one commanding)")
+    chaos.add_argument("--cases", type=_names, default=CASES, metavar="A,B",
+                       help=f"what to do to the rig, in order (default {','.join(CASES)})")
+    chaos.add_argument("--storm-messages", type=int, default=100_000, help="messages per storm (default 100000)")
+    chaos.add_argument("--storm-rate", type=float, default=5000.0, help="storm messages per second (default 5000)")
     chaos.add_argument("--rig-id", type=int, default=7, help="the chaos rig's own id (AIT_RIG_ID; default 7)")
     chaos.add_argument("--file", type=Path, help="compose file (default: ./compose.yaml, else the repo's)")
     add_rig_args(chaos)
