@@ -26,7 +26,7 @@ import numpy as np
 
 from ait import msgs
 from ait.contract import CHANNELS
-from ait.launcher.soak import Interrupted, _stopped_by_signals, session_cpu_s
+from ait.launcher.soak import Interrupted, _stopped_by_signals
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
 from ait.runtime.codecs import codec
@@ -44,6 +44,7 @@ UPSTREAM = ("assist", "decoder", "subject")  # whose death must stop the hand (t
 STOP_WITHIN_S = 0.3
 MOVING_M_S = 0.03  # a case starts once the hand moves this fast
 STOPPED_M_S = 0.01  # and the hand has stopped below this
+STILL_S = 0.3  # for this long
 SPEED_WINDOW_US = 20_000
 WATCH_S = 3.0  # the arm watched this long after each kill
 MOTION_SPAN_S = 0.5  # the hand's path this long after the kill
@@ -66,18 +67,19 @@ def speeds(t_us: np.ndarray, position_m: np.ndarray, window_us: int = SPEED_WIND
     return np.divide(distance, span_s, out=np.zeros(len(t_us)), where=span_s > 0)
 
 
-def time_to_stop_s(t_us: np.ndarray, speed_m_s: np.ndarray, kill_us: int, stopped: float = STOPPED_M_S) -> float | None:
-    """From the kill to the first sample from which the hand stays below ``stopped``; None if it
-    has not stopped by the last sample, or no sample came after the kill."""
-    after = np.flatnonzero(t_us >= kill_us)
-    if not len(after):
-        return None
-    moving = after[speed_m_s[after] >= stopped]
-    if not len(moving):
-        return (t_us[after[0]] - kill_us) / 1e6
-    if moving[-1] == len(t_us) - 1:
-        return None
-    return (t_us[moving[-1] + 1] - kill_us) / 1e6
+def time_to_stop_s(t_us: np.ndarray, speed_m_s: np.ndarray, kill_us: int, stopped: float = STOPPED_M_S,
+                   still_s: float = STILL_S) -> float | None:
+    """From the kill to the first sample from which the hand stays below ``stopped`` for ``still_s``
+    (the restarted service may move it again later); None if it never does within the samples."""
+    moving = np.concatenate([[0], np.cumsum(speed_m_s >= stopped)])  # moving samples before each index
+    ends = np.searchsorted(t_us, t_us + round(still_s * 1e6), side="right")  # each still span's end
+    for start in np.flatnonzero(t_us >= kill_us):
+        end = ends[start]
+        if end == len(t_us) and t_us[-1] < t_us[start] + still_s * 1e6:
+            return None  # the samples end before the hand could be seen still for long enough
+        if moving[end] == moving[start]:
+            return (t_us[start] - kill_us) / 1e6
+    return None
 
 
 def path_after_m(t_us: np.ndarray, position_m: np.ndarray, kill_us: int, span_s: float = MOTION_SPAN_S) -> float:
@@ -347,7 +349,6 @@ def chaos(args, compose_path: Path) -> int:
             listener = Listener(open_lcm(url))
             wait_until_running(args.services, START_TIMEOUT_S, url, alive=lambda: launcher.poll() is None)
             listener.spin(5.0)
-            started_cpu_s, started = session_cpu_s(launcher.pid), time.monotonic()
             for _ in range(args.repeats if "kill" in args.cases else 0):
                 for name in args.services:
                     case = kill_case(listener, name)
@@ -355,7 +356,6 @@ def chaos(args, compose_path: Path) -> int:
                     print(f"chaos: {describe(case)}", file=sys.stderr, flush=True)
             storms = [storm_case(listener, kind, args.storm_messages, args.storm_rate, seed)
                       for seed, kind in enumerate(kind for kind in ("malformed", "absurd") if kind in args.cases)]
-            cores = (session_cpu_s(launcher.pid) - started_cpu_s) / (time.monotonic() - started)
         except RuntimeError as error:
             print(f"ait rig chaos: {error}; the rig's output: {output}", file=sys.stderr)
             return 2
@@ -369,7 +369,7 @@ def chaos(args, compose_path: Path) -> int:
         print(report(cases, skipped, listener), end="")
     for result in storms:
         print(storm_report(result), end="")
-    print(f"the whole rig meanwhile: {cores:.2f} cores; its output: {output}")
+    print(f"the rig's output: {output}")
     return 0
 
 

@@ -5,7 +5,7 @@ import pytest
 
 from ait.launcher.chaos import path_after_m, speeds, time_to_stop_s
 
-T_US = np.arange(0, 200_000, 2_000, dtype=np.int64)  # 0.2 s of 500 Hz samples
+T_US = np.arange(0, 600_000, 2_000, dtype=np.int64)  # 0.6 s of 500 Hz samples
 
 
 def braking_path() -> np.ndarray:
@@ -23,14 +23,22 @@ def test_speed_is_taken_over_the_window_before_each_sample():
     assert v[-1] == 0.0
 
 
-def test_the_hand_stops_once_its_speed_stays_below_1_cm_s():
+def test_the_hand_stops_once_its_speed_stays_below_1_cm_s_for_300_ms():
     v = speeds(T_US, braking_path(), window_us=20_000)
-    # over 130-150 ms the mean speed is 0.1 - (0.14 - 0.05) = 1 cm/s; from the next sample on it is below:
-    # 152 ms, 102 ms after a kill at 50 ms
-    assert time_to_stop_s(T_US, v, kill_us=50_000) == pytest.approx(0.102, abs=0.002)
-    assert time_to_stop_s(T_US, v, kill_us=190_000) == 0.0, "still at the kill"
-    assert time_to_stop_s(T_US[:60], v[:60], kill_us=50_000) is None, "moving at the last sample"
-    assert time_to_stop_s(T_US, v, kill_us=300_000) is None, "no sample after the kill"
+    # braking, the mean speed over the 20 ms before t is 0.1 - (t - 0.01 - 0.05): below 1.1 cm/s from
+    # t = 149 ms, first sampled at 150 ms, 100 ms after a kill at 50 ms
+    assert time_to_stop_s(T_US, v, kill_us=50_000, stopped=0.011) == pytest.approx(0.100, abs=1e-9)
+    assert time_to_stop_s(T_US, v, kill_us=200_000) == 0.0, "still at the kill"
+    assert time_to_stop_s(T_US, v, kill_us=400_000) is None, "the samples end before 300 ms of stillness"
+    assert time_to_stop_s(T_US, v, kill_us=700_000) is None, "no sample after the kill"
+
+
+def test_a_hand_moved_again_by_the_restarted_service_has_stopped_all_the_same():
+    path = braking_path()
+    path[T_US >= 500_000, 0] += 0.1 * (T_US[T_US >= 500_000] - 500_000) / 1e6  # 10 cm/s again from 500 ms
+    v = speeds(T_US, path, window_us=20_000)
+    assert time_to_stop_s(T_US, v, kill_us=50_000, stopped=0.011) == pytest.approx(0.100, abs=1e-9)
+    assert time_to_stop_s(T_US, v, kill_us=300_000) is None, "still for 200 ms only, then moving"
 
 
 def test_the_path_after_a_kill_is_its_length_over_the_span():
