@@ -9,7 +9,8 @@ F/T sensor face, turned pi/2 about the flange z) moved 0.12 m out of the palm al
 
 Gravity counts each arm link's mass at its centre of mass, the F/T sensor and the hand as one
 lumped mass fixed to link 7 (fingers open: closing them moves about 0.6 kg by a few cm), and an
-optional payload at the grasp frame.
+optional payload at the grasp frame. The joint-space inertia counts the same bodies with their
+inertia tensors, each drive's reflected inertia on its joint, and the payload as a point mass.
 """
 
 import functools
@@ -112,6 +113,59 @@ def _carried_gravity_torques(frames, first_moments, payload_moment, payload_kg, 
     return torques
 
 
+def mass_matrix(desc: RobotDescription, q, payload_kg: float = 0.0) -> np.ndarray:
+    """The joint-space inertia M(q) (7, 7) kg m^2: the torques M qdd accelerate the arm by qdd (at rest:
+    without the velocity terms)."""
+    return frames_mass_matrix(desc, link_frames(desc, q), payload_kg)
+
+
+def frames_mass_matrix(desc: RobotDescription, frames: np.ndarray, payload_kg: float = 0.0) -> np.ndarray:
+    """``mass_matrix`` from the DH frames 0..7 (``link_frames``), for a controller that has them already."""
+    model = _model(desc)
+    return _mass_matrix(frames, model.first_moments, model.inertias, model.rotor_inertias, model.payload_moment,
+                        payload_kg)
+
+
+@compiled(M(T3, M, T3, V, M, F))
+def _mass_matrix(frames, first_moments, inertias, rotor_inertias, payload_moment, payload_kg):
+    """The drives on the diagonal, plus each body's m Jv^T Jv + Jw^T I Jw at its centre of mass in world
+    axes: joint j's columns are z_{j-1} x (com - o_{j-1}) and z_{j-1}; the payload is a point mass on link 7."""
+    n = N_ARM_JOINTS
+    inertia = np.zeros((n, n))
+    for i in range(n):
+        inertia[i, i] = rotor_inertias[i]
+    linear, turned, tensor, com = np.empty((3, n)), np.empty((3, n)), np.empty((3, 3)), np.empty(3)
+    for body in range(n + 1):  # the links, then the payload
+        link = frames[min(body + 1, n)]
+        if body < n:
+            mass, local, body_tensor = first_moments[body, 3], first_moments[body, :3] / first_moments[body, 3], \
+                inertias[body]
+        else:
+            mass, local, body_tensor = payload_kg, payload_moment[n - 1, :3], np.zeros((3, 3))
+        for r in range(3):  # the centre of mass and the tensor in world axes: R c + o, R I R^T
+            com[r] = link[r, 3] + link[r, 0] * local[0] + link[r, 1] * local[1] + link[r, 2] * local[2]
+            for c in range(3):
+                total = 0.0
+                for a in range(3):
+                    for b in range(3):
+                        total += link[r, a] * body_tensor[a, b] * link[c, b]
+                tensor[r, c] = total
+        joints = min(body + 1, n)
+        for j in range(joints):
+            zx, zy, zz = frames[j, 0, 2], frames[j, 1, 2], frames[j, 2, 2]
+            ax, ay, az = com[0] - frames[j, 0, 3], com[1] - frames[j, 1, 3], com[2] - frames[j, 2, 3]
+            linear[0, j], linear[1, j], linear[2, j] = zy * az - zz * ay, zz * ax - zx * az, zx * ay - zy * ax
+            for r in range(3):
+                turned[r, j] = tensor[r, 0] * zx + tensor[r, 1] * zy + tensor[r, 2] * zz
+        for j in range(joints):
+            for k in range(joints):
+                inertia[j, k] += (mass * (linear[0, j] * linear[0, k] + linear[1, j] * linear[1, k]
+                                          + linear[2, j] * linear[2, k])
+                                  + frames[j, 0, 2] * turned[0, k] + frames[j, 1, 2] * turned[1, k]
+                                  + frames[j, 2, 2] * turned[2, k])
+    return inertia
+
+
 def potential_energy(desc: RobotDescription, q, g: float = STANDARD_GRAVITY_M_S2,
                      payload_kg: float = 0.0) -> float:
     """Gravitational potential energy (J) above the world origin; ``gravity_torques`` is its gradient."""
@@ -123,6 +177,8 @@ class _Model:
     grasp2flange: np.ndarray  # (4, 4)
     first_moments: np.ndarray  # (7, 4): m_i (com_i, 1) kg m, kg in DH frame i; link 7 with the sensor and hand
     payload_moment: np.ndarray  # (7, 4): the same for 1 kg at the grasp frame (on link 7)
+    inertias: np.ndarray  # (7, 3, 3): kg m^2 about each link's centre of mass, in DH frame i's axes
+    rotor_inertias: np.ndarray  # (7,): each drive's, reflected to its joint
     frame0: np.ndarray  # (4, 4): DH frame 0 in the world
     # the standard DH transforms Rz(q) Tz(d) Tx(a) Rx(alpha) are cos q dh_cos + sin q dh_sin + dh_fixed, (7, 4, 4)
     dh_cos: np.ndarray
@@ -151,6 +207,8 @@ def _model(desc: RobotDescription) -> _Model:
         grasp2flange=grasp2flange,
         first_moments=np.array([inertial.mass_kg * np.append(inertial.com_m, 1.0) for inertial in inertials]),
         payload_moment=payload_moment,
+        inertias=np.array([inertial.inertia_kg_m2 for inertial in inertials]),
+        rotor_inertias=np.array(desc.arm.rotor_inertia_kg_m2, dtype=float),
         frame0=translation((0.0, 0.0, desc.arm.j1_height_m)),
         dh_cos=dh_cos, dh_sin=dh_sin, dh_fixed=dh_fixed,
     )

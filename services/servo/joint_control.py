@@ -1,10 +1,13 @@
-"""Joint-velocity PI control to torques, on top of gravity compensation, and stall detection.
+"""Joint-velocity PI control to torques, on top of gravity compensation, with the torque that gives
+the reference's acceleration fed forward, and stall detection.
 
 The integral of the velocity error is the reference's lead over the measured position,
 q_ref - q, since the reference is the integral of the commanded velocity (plus the compliance
 offsets). So the integral torque is what builds up when something holds the arm back, which is
 what the stall detection watches. There is no D term: it would act on the measured acceleration,
 and the light wrist (its J5-J7 mode of ~3e-4 kg m^2) takes no more velocity feedback than it has.
+So the wrist is soft: without the feedforward, the arm's deceleration at a stop swung the hand on it
+for half a second (about 2 Hz); with it, each joint gets the torque its share of the motion needs.
 """
 
 import copy
@@ -26,17 +29,18 @@ class JointLoop:
         return self.integral_gains * reference_lead
 
     def torques(self, qd_command: np.ndarray, qd: np.ndarray, reference_lead: np.ndarray,
-                gravity: np.ndarray, scale: np.ndarray) -> np.ndarray:
-        """Gravity compensation plus the PI output (times ``scale``, per joint), the PI output
+                gravity: np.ndarray, feedforward: np.ndarray, scale: np.ndarray) -> np.ndarray:
+        """Gravity compensation plus the controller's torque, the PI output and the ``feedforward``
+        (M(q) times the reference's acceleration), times ``scale`` per joint: the controller's torque
         within the PID limits and the sum within the motor limits."""
         return _pi_torques(self.velocity_gains, self.integral_gains, self.pid_limits, self.motor_limits,
-                           qd_command, qd, reference_lead, gravity, scale)
+                           qd_command, qd, reference_lead, gravity, feedforward, scale)
 
 
-@compiled(V(V, V, V, V, V, V, V, V, V))
+@compiled(V(V, V, V, V, V, V, V, V, V, V))
 def _pi_torques(velocity_gains, integral_gains, pid_limits, motor_limits, qd_command, qd, reference_lead, gravity,
-                scale):
-    pi = scale * (velocity_gains * (qd_command - qd) + integral_gains * reference_lead)
+                feedforward, scale):
+    pi = scale * (velocity_gains * (qd_command - qd) + integral_gains * reference_lead + feedforward)
     pi = np.minimum(np.maximum(pi, -pid_limits), pid_limits)
     return np.minimum(np.maximum(gravity + pi, -motor_limits), motor_limits)
 

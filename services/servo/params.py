@@ -40,6 +40,9 @@ class ServoParams:
                                          "their light mode, 0.69)")
     integral_gains_n_m: Joints = param((150.0, 300.0, 60.0, 100.0, 3.0, 10.0, 1.0),
                                        "I of the joint-velocity loop (N m per rad of reference lead)")
+    feedforward_time_constant_s: float = param(0.005, "the reference's acceleration, fed forward as M(q) times it, "
+                                                     "is smoothed over this: a step in acceleration (a new "
+                                                     "command, a takeover) is not a step in torque")
     # compliance and stall
     compliance_gain_rad_s_per_n_m: float = param(
         0.05, "K: reference yield speed per N m of J^T F_e (x the profile's gain_scale)")
@@ -53,7 +56,8 @@ class ServoParams:
     max_payload_kg: float = param(2.0, "the payload read while holding is capped at this")
     payload_time_constant_s: float = param(0.25, "the weight read while holding is smoothed over this")
     # deadman
-    deadman_timeout_s: float = param(0.15, "stop when no valid target came for this long")
+    deadman_timeout_s: float = param(0.1, "stop when no valid target came for this long (3 bins at 33 Hz, as "
+                                           "MoveIt Servo's incoming_command_timeout)")
     # faults
     clear_watchdog_faults: bool = param(False, "clear a watchdog fault (no WAM_COMMAND in time: this servo "
                                                "restarted, or its host stalled) and take the arm back from "
@@ -69,6 +73,9 @@ class ServoParams:
         if not 0.0 < self.takeover_after_s <= MAX_TAKEOVER_S:
             raise ParamError(f"must be within (0, {MAX_TAKEOVER_S}] s, so that the arm's watchdog does not fault "
                              f"first, not {self.takeover_after_s}", "takeover_after_s")
+        if not self.feedforward_time_constant_s > 0.0:
+            raise ParamError(f"must be above 0 s, not {self.feedforward_time_constant_s}",
+                             "feedforward_time_constant_s")
 
 
 @dataclass(frozen=True)

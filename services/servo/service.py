@@ -9,7 +9,9 @@ Every step: the goal pose moves by the target's modes; the twist from the refere
 cut at the workspace box and turned into joint velocities by damped least squares, with the
 nullspace objectives and the compliant yield added; the joint limits shape the result, which is
 integrated into the joint reference; a joint-velocity PI loop with gravity compensation makes the
-arm follow, and stalled joints let go. The algorithms live in their own modules; this one wires them.
+arm follow, with the torque that gives the reference's acceleration (the arm's inertia M(q) times
+it, within the acceleration limits, smoothed) fed forward, and stalled joints let go. The
+algorithms live in their own modules; this one wires them.
 
 A faulted arm is cleared by the command's ``reset_fault``: for a watchdog fault by the servo itself
 where ``clear_watchdog_faults`` allows, for any fault at an operator's request (OPERATOR,
@@ -24,7 +26,8 @@ import numpy as np
 
 from ait import msgs
 from ait.robot.description import load_description
-from ait.robot.kinematics import flange_pose, frames_gravity_torques, grasp_pose, link_frames, point_jacobian
+from ait.robot.kinematics import (flange_pose, frames_gravity_torques, frames_mass_matrix, grasp_pose, link_frames,
+                                  point_jacobian)
 from ait.runtime import Input, Periodic, Service
 from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
 from services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
@@ -44,6 +47,7 @@ CONTROL_PERIOD_S = 0.002  # WAM_STATE's period: the first step's dt
 # taken up again from where it is), or not after it (a spoofed or replayed stamp), moves the
 # reference by one period, not by the gap
 MAX_STEP_S = 0.05
+CONTACT_QUIET_S = 0.1  # no inertial feedforward until the reference has not yielded to a contact for this long
 
 
 class Servo(Service):
@@ -86,15 +90,16 @@ class Servo(Service):
         self.payload = Payload(p.grip_contact_n, p.grip_fingers, p.max_payload_kg, p.payload_time_constant_s)
         self.arm_flange_rotation: np.ndarray | None = None  # of the measured arm, to read the F/T at a grasp
         self.q_ref: np.ndarray | None = None  # set with the goals and the velocity command by _anchor
-        self.qd_command = self.goal_position = self.goal_rotation = None
+        self.qd_command = self.goal_position = self.goal_rotation = self.acceleration = None
+        self.yielded_us = -(2**62)  # when the reference last yielded to a contact
         self.last_state_us: int | None = None
         self.last_step: _Step | None = None
         self.arm_fault = ""  # the arm's safety_reason while it is faulted
         self.operator_reset = ""  # who asked for the fault to be cleared, until the arm is back
         self.clearing = ""  # the metric that counts the clearing under way
         self.role = Role(p.standby, round(p.takeover_after_s * 1e6))
-        self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, stalled_joints=0, nonfinite_torques=0,
-                                state_gaps=0, watchdog_faults_cleared=0, operator_resets=0, commanding=0,
+        self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, deadman_stops=0, stalled_joints=0,
+                                nonfinite_torques=0, state_gaps=0, watchdog_faults_cleared=0, operator_resets=0, commanding=0,
                                 takeovers=0, stepped_back=0)
 
     # --- inputs -------------------------------------------------------------------------------------
@@ -153,9 +158,15 @@ class Servo(Service):
         self._report_arm(msg)
         frames, arm_frames = link_frames(self.description, np.array([self.q_ref, q]))  # the reference's, the arm's
         self.arm_flange_rotation = arm_frames[-1, :3, :3]
-        qd_command = self._joint_velocities(frames, q, now, dt)
-        gravity = frames_gravity_torques(self.description, arm_frames, payload_kg=self.payload.mass_kg)
-        torque = self.loop.torques(qd_command, qd, self.q_ref - q, gravity, self.stall.scale)
+        previous = self.qd_command
+        qd_command, yielding = self._joint_velocities(frames, q, now, dt)
+        if yielding:
+            self.yielded_us = now
+        self.acceleration = self._smoothed_acceleration(previous, qd_command, dt, now)
+        payload_kg = self.payload.mass_kg
+        gravity = frames_gravity_torques(self.description, arm_frames, payload_kg=payload_kg)
+        inertial = frames_mass_matrix(self.description, arm_frames, payload_kg) @ self.acceleration
+        torque = self.loop.torques(qd_command, qd, self.q_ref - q, gravity, inertial, self.stall.scale)
         if not np.isfinite(torque).all():  # a numerical blow-up: hold the arm up, and start again from it
             self.ctx.metrics["nonfinite_torques"] += 1
             self._anchor(q)
@@ -181,12 +192,15 @@ class Servo(Service):
 
     # --- the control step ---------------------------------------------------------------------------
 
-    def _joint_velocities(self, frames: np.ndarray, q: np.ndarray, now: int, dt: float) -> np.ndarray:
-        """The joint velocity command of this step, integrated into the reference (whose DH ``frames`` these are)."""
+    def _joint_velocities(self, frames: np.ndarray, q: np.ndarray, now: int, dt: float) -> tuple[np.ndarray, bool]:
+        """The joint velocity command of this step, integrated into the reference (whose DH ``frames`` these
+        are), and whether it yields to a contact."""
         p = self.params
         pose = frames[-1] @ self.grasp2flange
         jac = point_jacobian(frames, pose[:3, 3])
         stopping = self._stopping(now)
+        if stopping and not self.ctx.metrics["stopped"] and self.target is not None:
+            self.ctx.metrics["deadman_stops"] += 1  # the targets stopped coming (a late one, or a dead upstream)
         self.ctx.metrics["stopped"] = float(stopping)
         if stopping:
             self.goal_position, self.goal_rotation = pose[:3, 3], pose[:3, :3]
@@ -198,10 +212,11 @@ class Servo(Service):
         qd = joint_velocities(jac, twist, self.weights, p.damping_m2, secondary)
         contact = world_force(self.sensor_force, frames[-1][:3, :3]) - self.payload.weight_n
         force = unwanted_force(contact, self.profile)
-        if np.count_nonzero(force):  # inside the deadband, as in most steps, nothing yields
-            yielding = yield_velocity(jac[:3], force, p.compliance_gain_rad_s_per_n_m * self.profile.gain_scale)
-            self._move_goals(jac @ yielding * dt)
-            qd += yielding
+        yielding = bool(np.count_nonzero(force))  # inside the deadband, as in most steps, nothing yields
+        if yielding:
+            yield_qd = yield_velocity(jac[:3], force, p.compliance_gain_rad_s_per_n_m * self.profile.gain_scale)
+            self._move_goals(jac @ yield_qd * dt)
+            qd += yield_qd
         qd = clip_to_joint_range(self.q_ref, qd, *self.joint_range, self.accel_limits, p.workspace_return_per_s)
         qd = scale_to_speed_limits(qd, self.speed_limits)
         recovered = self.stall.update(self.loop.integral_torques(self.q_ref - q), qd, dt)
@@ -213,7 +228,21 @@ class Servo(Service):
             self.ctx.metrics["stalled_joints"] = int(stalled.sum())
         self.qd_command = qd
         self.q_ref = self.q_ref + qd * dt
-        return qd
+        return qd, yielding
+
+    def _smoothed_acceleration(self, previous: np.ndarray, qd_command: np.ndarray, dt: float, now: int) -> np.ndarray:
+        """The reference's acceleration in this step, within the limits, smoothed; none in the first
+        step from the arm (it started from the measured velocity, which is not the reference's), and
+        none in contact: while the reference yields, or did within ``contact_quiet_s`` (the yield
+        follows the F/T's force, so its acceleration is the force's derivative; fed back through the
+        sensor, and on and off at the deadband's edge, it made a push on the table ring)."""
+        if self.acceleration is None:
+            return np.zeros(7)
+        free = now - self.yielded_us > CONTACT_QUIET_S * 1e6
+        acceleration = np.clip((qd_command - previous) / dt, -self.accel_limits, self.accel_limits) if free \
+            else np.zeros(7)
+        share = min(1.0, dt / self.params.feedforward_time_constant_s)
+        return self.acceleration + (acceleration - self.acceleration) * share
 
     def _twist(self, pose: np.ndarray, dt: float) -> np.ndarray:
         """The twist toward the goal, which moves with the target (see ``goal.follow``)."""
@@ -271,17 +300,19 @@ class Servo(Service):
 
     def _saved(self, msg: msgs.wam_state_t, now: int, dt: float) -> "_Step":
         return _Step(msg, now, dt, None if self.q_ref is None else self.q_ref.copy(), self.qd_command,
-                     self.goal_position, self.goal_rotation, self.stall.copy())
+                     self.acceleration, self.yielded_us, self.goal_position, self.goal_rotation, self.stall.copy())
 
     def _restore(self, step: "_Step") -> None:
         self.q_ref = None if step.q_ref is None else step.q_ref.copy()
-        self.qd_command = step.qd_command
+        self.qd_command, self.acceleration, self.yielded_us = step.qd_command, step.acceleration, step.yielded_us
         self.goal_position, self.goal_rotation = step.goal_position, step.goal_rotation
         self.stall = step.stall.copy()
 
     def _anchor(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
-        """Reference, goal and commanded velocity set to the measured arm, at rest unless ``qd``."""
+        """Reference, goal and commanded velocity set to the measured arm, at rest unless ``qd``; the
+        reference's acceleration not known yet."""
         self.q_ref, self.qd_command = q.copy(), np.zeros(7) if qd is None else qd.copy()
+        self.acceleration = None
         pose = grasp_pose(self.description, q)
         self.goal_position, self.goal_rotation = pose[:3, 3], pose[:3, :3]
 
@@ -313,6 +344,8 @@ class _Step:
     dt: float
     q_ref: np.ndarray | None
     qd_command: np.ndarray | None
+    acceleration: np.ndarray | None
+    yielded_us: int
     goal_position: np.ndarray | None
     goal_rotation: np.ndarray | None
     stall: StallDetector

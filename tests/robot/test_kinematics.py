@@ -1,16 +1,20 @@
-"""The DH model against poses worked out by hand, and its derivatives against finite differences."""
+"""The DH model against poses worked out by hand, its derivatives against finite differences, and its
+inertia against PyBullet's and the parallel-axis theorem."""
 
 import numpy as np
+import pybullet
 import pytest
 from scipy.spatial.transform import Rotation
 
 from ait.robot.kinematics import (
+    _model,
     elbow_position,
     flange_pose,
     grasp_pose,
     gravity_torques,
     jacobian,
     link_frames,
+    mass_matrix,
     potential_energy,
 )
 
@@ -103,6 +107,35 @@ def test_a_payload_on_the_outstretched_arm_loads_each_pitch_joint_by_weight_time
     weight = payload_kg * G
     np.testing.assert_allclose(extra, [0, -weight * grasp_x, 0, -weight * (grasp_x - 0.55), 0,
                                        -weight * (grasp_x - 0.85), 0], atol=1e-12)
+
+
+def test_the_mass_matrix_is_pybullets_for_the_same_links_plus_the_drives(desc, robot):
+    """PyBullet's own links, fingers open, without the drives the emulator adds onto them."""
+    movable = [j for j in range(pybullet.getNumJoints(robot.body, physicsClientId=robot.client))
+               if pybullet.getJointInfo(robot.body, j, physicsClientId=robot.client)[2] != pybullet.JOINT_FIXED]
+    arm = [movable.index(joint) for joint in robot.arm_joints]
+    for q in _random_configurations(desc, 5, seed=3):
+        positions = np.zeros(len(movable))
+        positions[arm] = q
+        full = np.array(pybullet.calculateMassMatrix(robot.body, positions.tolist(), physicsClientId=robot.client))
+        expected = full[np.ix_(arm, arm)] + np.diag(desc.arm.rotor_inertia_kg_m2)
+        np.testing.assert_allclose(mass_matrix(desc, q), expected, atol=1e-9)
+
+
+def test_j7s_inertia_is_the_tools_about_its_axis_and_a_payload_adds_m_r_squared(desc):
+    """J7 turns only the last link (with the sensor and the hand): I_zz about its axis (parallel axis:
+    the centre of mass's distance from it) plus its drive; a point payload on the axis adds nothing to
+    J7 and m l^2 to J6, l its distance from J6's axis."""
+    model = _model(desc)  # the lumped last link, as the model holds it
+    mass, com = model.first_moments[-1, 3], model.first_moments[-1, :3] / model.first_moments[-1, 3]
+    about_axis = model.inertias[-1][2, 2] + mass * (com[0] ** 2 + com[1] ** 2)
+    q = _joints(j2=np.pi / 2)  # outstretched along +x: J6 about +y at x = 0.85, the grasp frame on the J7 axis
+    assert mass_matrix(desc, q)[6, 6] == pytest.approx(about_axis + desc.arm.rotor_inertia_kg_m2[6], rel=1e-12)
+    payload_kg = 1.5
+    extra = mass_matrix(desc, q, payload_kg) - mass_matrix(desc, q)
+    lever = 0.91 + TOOL_M - 0.85
+    assert extra[6, 6] == pytest.approx(0.0, abs=1e-12)
+    assert extra[5, 5] == pytest.approx(payload_kg * lever ** 2, rel=1e-9)
 
 
 def test_a_wrong_number_of_joint_angles_is_refused(desc):

@@ -39,13 +39,16 @@ LOOP = JointLoop(velocity_gains=np.array([2.0]), integral_gains=np.array([10.0])
 
 
 def test_pi_torques_within_the_pid_then_the_motor_limits():
-    def torque(qd_command, qd, lead, gravity, scale=1.0):
+    def torque(qd_command, qd, lead, gravity, feedforward=0.0, scale=1.0):
         return LOOP.torques(np.array([qd_command]), np.array([qd]), np.array([lead]), np.array([gravity]),
-                            np.array([scale]))[0]
+                            np.array([feedforward]), np.array([scale]))[0]
     assert torque(0.3, 0.2, 0.01, 0.0) == pytest.approx(2 * 0.1 + 10 * 0.01)
     assert torque(1.0, 0.5, 0.1, 2.0) == pytest.approx(2.0 + 1.5)  # PI 2 N m clipped to 1.5
     assert torque(1.0, 0.5, 0.1, 3.0) == pytest.approx(4.0)  # 4.5 clipped to the motor's 4
     assert torque(0.3, 0.2, 0.01, 1.0, scale=0.5) == pytest.approx(1.0 + 0.5 * 0.3)
+    assert torque(0.3, 0.2, 0.01, 1.0, feedforward=0.4) == pytest.approx(1.0 + 0.3 + 0.4)
+    assert torque(0.3, 0.2, 0.01, 1.0, feedforward=-0.4, scale=0.5) == pytest.approx(1.0 + 0.5 * (0.3 - 0.4))
+    assert torque(0.3, 0.2, 0.01, 1.0, feedforward=1.5) == pytest.approx(1.0 + 1.5)  # the controller's share clipped
 
 
 def test_a_stall_ramps_the_joint_down_and_recovers_when_commanded_away():

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from ait import msgs
+from ait.launcher.chaos import speeds
 from ait.model_library import load_object
 from ait.runtime import Lockstep
 from services.emulator.safety import ACTIVE
@@ -122,19 +123,24 @@ def test_the_forearm_against_an_obstacle_stalls_ramps_down_and_recovers(servo_ri
 
 
 def test_the_deadman_stops_the_arm_within_the_timeout_and_the_braking_time(servo_rig):
+    """And the hand with it: the inertial feedforward keeps the soft wrist from swinging the hand on
+    (without it, 0.4 s more above 1 cm/s)."""
     rig = servo_rig()
     rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, 0.15, 0.0)), 1.5)
     last_target = rig.sim.now - 20_000
     braking_s = float(np.max(np.abs(rig.servo.qd_command) / np.array(PARAMS.acceleration_limits_rad_s2)))
     stop_by = last_target + (PARAMS.deadman_timeout_s + braking_s) * 1e6
     rig.sim.run_until(int(stop_by) + 2000)
-    assert rig.servo.ctx.metrics["stopped"] == 1.0
+    assert rig.servo.ctx.metrics["stopped"] == 1.0 and rig.servo.ctx.metrics["deadman_stops"] == 1
     np.testing.assert_array_equal(rig.servo.qd_command, 0.0)
-    rig.sim.run_for(0.7)
-    settled = [state for state in rig.states if state.utime > stop_by + 0.6e6]  # the lightly damped wrist rings
-    assert max(np.abs(state.velocity).max() for state in settled) < 0.15
-    hand = np.linalg.norm(speed_over(rig.states, 0.1))
-    assert hand < 0.02
+    rig.sim.run_for(0.5)
+    times = np.array([state.utime for state in rig.states])
+    hand = np.array([grasp(state)[:3, 3] for state in rig.states])
+    held = times > stop_by + 20_000  # the arm one sampling window behind its reference
+    assert speeds(times, hand)[held].max() < 0.01, "below 1 cm/s as the reference stops, and from then on"
+    along_y = hand[times > last_target, 1]
+    assert along_y.max() - along_y[-1] < 0.002, "no overshoot to come back from"
+    assert stop_by - last_target < 0.3e6
     rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, -0.1, 0.0)), 1.0)
     assert speed_over(rig.states, 0.5)[1] == pytest.approx(-0.1, abs=0.01), "resumes on the next target"
 
