@@ -26,8 +26,14 @@ import numpy as np
 
 from ait import msgs
 from ait.robot.description import load_description
-from ait.robot.kinematics import (flange_pose, frames_gravity_torques, frames_mass_matrix, grasp_pose, link_frames,
-                                  point_jacobian)
+from ait.robot.kinematics import (
+    flange_pose,
+    frames_gravity_torques,
+    frames_mass_matrix,
+    grasp_pose,
+    link_frames,
+    point_jacobian,
+)
 from ait.runtime import Input, Periodic, Service
 from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
 from services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
@@ -99,8 +105,8 @@ class Servo(Service):
         self.clearing = ""  # the metric that counts the clearing under way
         self.role = Role(p.standby, round(p.takeover_after_s * 1e6))
         self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, deadman_stops=0, stalled_joints=0,
-                                nonfinite_torques=0, state_gaps=0, watchdog_faults_cleared=0, operator_resets=0, commanding=0,
-                                takeovers=0, stepped_back=0)
+                                nonfinite_torques=0, state_gaps=0, watchdog_faults_cleared=0, operator_resets=0,
+                                commanding=0, takeovers=0, stepped_back=0)
 
     # --- inputs -------------------------------------------------------------------------------------
 
