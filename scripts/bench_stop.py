@@ -19,12 +19,10 @@ import numpy as np
 from ait import msgs
 from ait.launcher.chaos import speeds, time_to_stop_s
 from ait.rig.config import RigConfig
+from ait.rig.lockstep import compose
 from ait.robot.description import load_description
 from ait.robot.kinematics import grasp_pose
-from ait.runtime import Lockstep
-from services import load
 
-Emulator, Servo = load("emulator"), load("servo")
 TARGET_PERIOD_S = 0.02
 DIRECTIONS = ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1), (1, 1, 0))
 SPEEDS_M_S = (0.08, 0.15)
@@ -45,9 +43,8 @@ def target(velocity, now: int) -> msgs.servo_target_t:
 def stop_case(rig: RigConfig, velocity: np.ndarray) -> dict:
     description = load_description()
     states: list[msgs.wam_state_t] = []
-    with Lockstep(seed=rig.seed) as sim:
-        sim.add(Emulator, rig.params_of("emulator"))
-        servo = sim.add(Servo, rig.params_of("servo"))
+    with compose(rig) as sim:
+        servo = sim.service("servo")
         sim.tap("WAM_STATE", lambda _channel, data, now: states.append(msgs.wam_state_t.decode(data)))
         sim.start()
         for moving in [False] * 15 + [True] * round(1.2 / TARGET_PERIOD_S):
@@ -72,7 +69,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--set", action="append", default=[], metavar="SERVICE.KEY=VALUE")
     args = parser.parse_args()
-    rig = RigConfig.load(None, ["emulator.start_pose=neutral", *args.set])
+    rig = RigConfig.load(None, ["emulator.start_pose=neutral", *args.set],
+                         RigConfig(services=("emulator", "servo"), objects_from="none"))
     print(f"deadman {rig.params_of('servo').deadman_timeout_s * 1e3:.0f} ms; from the last target:")
     stops = []
     for direction in DIRECTIONS:

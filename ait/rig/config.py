@@ -11,10 +11,11 @@ workers, and round-trips through YAML::
     assist:                      # a section per service: its parameters, sections nested
       alpha_min: 0.3
       hand: {release_threshold: 0.5}
+    inject_loss: {USER_COMMAND: 0.2}  # a fault to test under: each receiver loses this share (off: {})
 
 Keys a file leaves out keep the defaults of the command that reads it. Overrides name the service
 first: ``assist.alpha_min=0.3``, ``assist.hand.release_threshold=0.5`` (and ``seed=``,
-``objects_from=``, ``services=[...]``).
+``objects_from=``, ``services=[...]``, ``inject_loss.WAM_STATE=0.2``).
 """
 
 import dataclasses
@@ -24,12 +25,13 @@ from pathlib import Path
 
 import yaml
 
+from ait.runtime.loss import LOSS_KEY, check_loss
 from ait.runtime.params import ParamError, as_mapping, nested_overrides, read_yaml, with_values
 from services import NAMES, UnknownService, load
 
 # the services that give OBJECTS, by where the objects come from
 OBJECT_SOURCES = {"vision": ("camera", "perception"), "ground_truth": ("sim_objects",), "none": ()}
-RIG_KEYS = ("seed", "objects_from", "services")
+RIG_KEYS = ("seed", "objects_from", "services", LOSS_KEY)
 DEFAULT_SERVICES = ("emulator", "servo", "assist", "subject", "decoder", "trials", "monitor")
 CONFIG_ENV = "AIT_RIG_CONFIG"  # the rig config a real-time service reads when given no --config
 
@@ -42,6 +44,8 @@ class RigConfig:
     services: tuple[str, ...] = DEFAULT_SERVICES
     objects_from: str = "vision"  # one of OBJECT_SOURCES
     seed: int = 0
+    # channel: the fraction of its messages each receiving service loses (ait.runtime.loss); none by default
+    inject_loss: dict[str, float] = field(default_factory=dict)
     # by service name (the one its heartbeat gives): the parameters of every service that runs, and of
     # those that do not where they are not the defaults (a file's section for another command's rig)
     params: dict[str, object] = field(default_factory=dict)
@@ -81,6 +85,8 @@ class RigConfig:
         if not isinstance(values, Mapping):
             raise ParamError("a rig config is a YAML mapping", source=source)
         changes = {key: _rig_value(key, values[key], source) for key in RIG_KEYS if key in values and key not in fixed}
+        if LOSS_KEY in changes:  # the channels named join those already lossy; 0 ends a channel's loss
+            changes[LOSS_KEY] = check_loss({**self.inject_loss, **values[LOSS_KEY]}, source)
         try:
             config = dataclasses.replace(self, **changes)
             params = dict(config.params)
@@ -112,7 +118,7 @@ class RigConfig:
     def as_mapping(self) -> dict:
         """Every value, as plain YAML data: the rig's keys, then a section per service."""
         return {"seed": self.seed, "objects_from": self.objects_from, "services": list(self.services),
-                **{name: as_mapping(values) for name, values in self.params.items()}}
+                LOSS_KEY: dict(self.inject_loss), **{name: as_mapping(values) for name, values in self.params.items()}}
 
     def to_yaml(self) -> str:
         return yaml.dump(self.as_mapping(), Dumper=_Dumper, sort_keys=False)
@@ -135,6 +141,11 @@ def running(services: Sequence[str], objects_from: str) -> tuple[str, ...]:
 def rig_seed(data: Mapping, source: str) -> int | None:
     """The seed a config file gives, if it gives one."""
     return _rig_value("seed", data["seed"], source) if "seed" in data else None
+
+
+def rig_loss(data: Mapping, source: str) -> dict[str, float]:
+    """The loss a config file injects: none unless it says."""
+    return check_loss(data.get(LOSS_KEY) or {}, source)
 
 
 def _service(name: str, key: str, source: str = "") -> type:
@@ -160,4 +171,6 @@ def _rig_value(key: str, value, source: str):
         if isinstance(value, str) or not isinstance(value, Sequence) or not all(isinstance(v, str) for v in value):
             raise ParamError(f"expected a list of service names, got {value!r}", key, source)
         return tuple(value)
+    if key == LOSS_KEY:
+        return check_loss(value, source)
     return value

@@ -9,8 +9,8 @@ from ait.runtime.lockstep import DEFAULT_START_UTIME, Lockstep
 
 def compose(config: RigConfig, *, start_utime: int = DEFAULT_START_UTIME, record: Path | None = None) -> Lockstep:
     """The config's services on one virtual clock, each with its parameters, on the config's seed;
-    not yet started (tap it or publish to it first)."""
-    sim = Lockstep(seed=config.seed, start_utime=start_utime, record=record)
+    not yet started (tap it or publish to it first). The config's injected loss applies to every service."""
+    sim = Lockstep(seed=config.seed, start_utime=start_utime, record=record, loss=config.inject_loss)
     for service_cls in config.classes:
         sim.add(service_cls, config.params_of(service_cls.name))
     return sim

@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from ait.config_error import EXIT_CONFIG, ConfigError
-from ait.rig.config import CONFIG_ENV, RigConfig, rig_seed
+from ait.rig.config import CONFIG_ENV, RigConfig, rig_loss, rig_seed
 from ait.runtime.params import ParamError, build_params, describe, read_yaml
 from ait.runtime.transport import LcmUnavailable
 from services import NAMES, load
@@ -75,7 +75,7 @@ def _run(args) -> int:
         params = build_params(service_cls.Params, data.get(service_cls.name), args.overrides, str(config_path),
                               service_cls.name)
         seed = args.seed if args.seed is not None else rig_seed(data, str(config_path))
-        return run_realtime(service_cls, params, url=args.url, seed=seed)
+        return run_realtime(service_cls, params, url=args.url, seed=seed, loss=rig_loss(data, str(config_path)))
     except ConfigError as exc:  # a bad parameter or file, before or as the service starts: no restart mends it
         print(f"ait run: {exc}", file=sys.stderr)
         return EXIT_CONFIG

@@ -8,7 +8,8 @@ transport and the clock: it calls the ``deliver`` of each of the :attr:`ServiceH
 
 A message's hop through the host is on the path of every round trip between services, so what it
 needs per channel (codec, validation, handler, timing; the type and codec of each output) is
-looked up once, when the host is made, not per message.
+looked up once, when the host is made, not per message. Injected loss (:mod:`.loss`), when a rig
+config asks for it, drops payloads before they reach the host.
 """
 
 import logging
@@ -21,6 +22,7 @@ import numpy as np
 from ait import msgs
 from ait.contract import channel as contract_channel
 from ait.runtime.codecs import codec
+from ait.runtime.loss import Loss
 from ait.runtime.service import Input, Service
 from ait.runtime.stats import HandlerStats, RejectCounts, TaskStats, ThrottledLog
 from ait.validation import InvalidMessage, validator
@@ -70,7 +72,7 @@ class ServiceContext:
 
 class ServiceHost:
     def __init__(self, service_cls: type[Service], params, *, publish_bytes: Callable[[str, bytes], None],
-                 rng: np.random.Generator, pid: int, measure_wall_time: bool):
+                 rng: np.random.Generator, pid: int, measure_wall_time: bool, loss: Loss | None = None):
         service_cls.check_declarations()
         self.name = service_cls.name
         self.log = logging.getLogger(f"ait.{self.name}")
@@ -94,7 +96,11 @@ class ServiceHost:
             Timer(HEARTBEAT_CHANNEL, HEARTBEAT_PERIOD_US, lambda now, dt, lateness: self.heartbeat(now),
                   TaskStats(HEARTBEAT_CHANNEL, 1e6 / HEARTBEAT_PERIOD_US)),
         ]
-        self.subscriptions = [Subscription(i.channel, _queue_length(i), self._deliverer(i))
+        # a service that receives none of the lossy channels reports no injected drops
+        self.loss = loss if loss and any(i.channel in loss.fractions for i in service_cls.inputs) else None
+        self.subscriptions = [Subscription(i.channel, _queue_length(i),
+                                           self.loss.wrap(i.channel, self._deliverer(i)) if self.loss
+                                           else self._deliverer(i))
                               for i in service_cls.inputs]
         self._deliverers = {sub.channel: sub.deliver for sub in self.subscriptions}
         self._started_us = self._last_heartbeat_us = None
@@ -139,6 +145,8 @@ class ServiceHost:
         hb.rejects = self.rejects.report()
         hb.num_rejects = len(hb.rejects)
         metrics = dict(self.ctx.metrics)
+        if self.loss:
+            metrics["injected_drops"] = self.loss.dropped
         if self.measures_wall_time:  # lockstep heartbeats do not depend on the machine
             for stats in self.handler_stats.values():
                 metrics.update(stats.report())

@@ -9,7 +9,7 @@ t is handled at t. With the same seed and inputs, two runs publish the same byte
 
 import heapq
 import zlib
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,6 +17,7 @@ import lcm
 import numpy as np
 
 from ait.runtime.host import ServiceHost, Timer
+from ait.runtime.loss import Loss, loss_rng
 from ait.runtime.service import Service
 
 # 2026-01-01T00:00:00Z: virtual time starts at a plausible wall-clock utime, so logs look familiar
@@ -41,8 +42,10 @@ class Lockstep:
     """``add`` services, ``start``, then ``run_for`` / ``run_until``; ``publish`` and ``tap`` let a
     test or batch script talk to the services through the same bus."""
 
-    def __init__(self, seed: int = 0, start_utime: int = DEFAULT_START_UTIME, record: Path | None = None):
+    def __init__(self, seed: int = 0, start_utime: int = DEFAULT_START_UTIME, record: Path | None = None,
+                 loss: Mapping[str, float] | None = None):
         self.seed = seed
+        self.loss = dict(loss or {})  # channel: fraction each receiving service loses (ait.runtime.loss)
         self.now = start_utime
         self._lc = lcm.LCM("memq://")
         self._hosts: list[ServiceHost] = []
@@ -62,7 +65,8 @@ class Lockstep:
             raise RuntimeError("add every service before start()")
         host = ServiceHost(service_cls, params if params is not None else service_cls.Params(),
                            publish_bytes=self._lc.publish, rng=service_rng(self.seed, service_cls.name),
-                           pid=0, measure_wall_time=False)
+                           pid=0, measure_wall_time=False,
+                           loss=Loss(self.loss, loss_rng(self.seed, service_cls.name)) if self.loss else None)
         for sub in host.subscriptions:
             self._lc.subscribe(sub.channel, self._deliverer(host))
         self._hosts.append(host)

@@ -24,13 +24,14 @@ import select
 import signal
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from ait.runtime.host import ServiceHost, Timer
 from ait.runtime.lockstep import service_rng
+from ait.runtime.loss import Loss, loss_rng
 from ait.runtime.scheduling import lower_priority, raise_priority
 from ait.runtime.service import Service
 from ait.runtime.transport import open_lcm
@@ -59,13 +60,14 @@ class _Due:
 
 
 def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
-                 seed: int | None = None) -> int:
+                 seed: int | None = None, loss: Mapping[str, float] | None = None) -> int:
     """Runs the service until SIGINT or SIGTERM; returns the process exit code. With a ``seed``, the
-    service draws the same stream as in a lockstep rig of that seed."""
+    service draws the same stream as in a lockstep rig of that seed; ``loss``: the fraction of each
+    channel's messages to drop on arrival (:mod:`ait.runtime.loss`)."""
     lc = open_lcm(url)
     rng = np.random.default_rng() if seed is None else service_rng(seed, service_cls.name)
-    host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=rng,
-                       pid=os.getpid(), measure_wall_time=True)
+    host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=rng, pid=os.getpid(), measure_wall_time=True,
+                       loss=Loss(loss, loss_rng(seed, service_cls.name)) if loss else None)
     _tighten_timer_slack()
     # before the first subscription starts LCM's receive thread, which inherits the priority: a
     # loop's messages must not wait for a thread that every other process can run before

@@ -20,11 +20,12 @@ from tests.services.subject.conftest import StillArm
 
 # the shortest session that stays well posed: with 3 observation targets, some sessions' step-1 decoder
 # read the grasp too weakly to open the hand in step 2, whose grasp label was then constant (refused: no
-# channel tuned to the grasp). With 4, seed 4 still is since the others see the arm at 50 Hz; 1-3, 5, 6 are not
+# channel tuned to the grasp). With 4, seeds 4 and (since the servo feeds the reference's acceleration
+# forward, which changes every arm path) 5 still are; 1-3 and 6 are not
 SHORT = ["--step1-targets", "4", "--step2-targets", "1", "--held-out-targets", "1"]
 
 
-def calibrate(out, seed: int = 5) -> None:
+def calibrate(out, seed: int = 6) -> None:
     assert main(["calibrate", "--profile", "subject_1", "--out", str(out), "--seed", str(seed), *SHORT]) == 0
 
 
@@ -50,7 +51,7 @@ def test_it_writes_a_decoder_that_the_decoder_service_runs_on_the_subjects_bins(
 
 def test_the_report_shows_both_steps_and_every_block(short_run):
     report = yaml.safe_load(report_path(short_run).read_text())
-    assert (report["profile"], report["seed"], report["kind"], report["channels"]) == ("subject_1", 5, "ole", 192)
+    assert (report["profile"], report["seed"], report["kind"], report["channels"]) == ("subject_1", 6, "ole", 192)
     for step in ("step1", "step2"):
         assert set(report[step]) == {"correlation", "r_squared"}
         assert all(np.isfinite(v) for v in report[step]["correlation"].values())

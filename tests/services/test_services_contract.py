@@ -23,8 +23,10 @@ def test_declarations_name_contract_channels_and_real_methods(name):
 
 
 def test_every_service_folder_is_registered():
+    """Each folder's service is registered, under its name or (servo_standby: the servo) as a role of it."""
     folders = {path.parent.name for path in SERVICES_DIR.glob("*/__init__.py")}
-    assert folders == set(NAMES)
+    assert folders == {load(name).__module__.split(".")[1] for name in NAMES}
+    assert folders <= set(NAMES)
 
 
 def test_an_unknown_service_name_lists_the_known_ones():
