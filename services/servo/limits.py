@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from ait.compiled import F, V, compiled
+from services.servo.task_space import joint_velocities
 
 
 @compiled(F(F, F, F))
@@ -42,6 +43,53 @@ def clip_to_joint_range(q: np.ndarray, qd: np.ndarray, lower: np.ndarray, upper:
                         decel: np.ndarray, return_gain_per_s: float) -> np.ndarray:
     """Joint velocities slowed near the position limits, so that each joint brakes to a stop on them."""
     return _braked(q, qd, lower, upper, decel, return_gain_per_s)
+
+
+def joint_velocities_in_range(jac: np.ndarray, twist: np.ndarray, weights: np.ndarray, damping: float,
+                              secondary: np.ndarray, q: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                              decel: np.ndarray, return_gain_per_s: float) -> np.ndarray:
+    """:func:`~services.servo.task_space.joint_velocities` within :func:`clip_to_joint_range`, the hand's
+    motion kept: a joint that the range brakes is held at its braked speed and the task solved again with
+    the others, as often as another is braked (the saturation in the null space of Flacco, De Luca and
+    Khatib 2012, without its task scaling; :func:`box_scale` guards what remains). Braking one joint and
+    leaving the others as they were turns the hand: an adversarial user's 1.3 cm/s upward became 0.7 m/s
+    up, through the top of the workspace box."""
+    qd = joint_velocities(jac, twist, weights, damping, secondary)
+    braked = clip_to_joint_range(q, qd, lower, upper, decel, return_gain_per_s)
+    if (braked == qd).all():  # as in most steps: no joint near its limits
+        return braked
+    held = np.zeros(len(qd), dtype=np.bool_)
+    while True:
+        braked = clip_to_joint_range(q, qd, lower, upper, decel, return_gain_per_s)
+        newly = (braked != qd) & ~held
+        if not newly.any():
+            return braked
+        held |= newly
+        if held.all():
+            return braked
+        free = ~held
+        qd = braked.copy()
+        qd[free] = joint_velocities(np.ascontiguousarray(jac[:, free]), twist - jac[:, held] @ braked[held], weights,
+                                    damping, np.ascontiguousarray(secondary[free]))
+
+
+@compiled(F(V, V, V, V, F, F))
+def box_scale(position: np.ndarray, velocity: np.ndarray, lower: np.ndarray, upper: np.ndarray, decel: float,
+              tolerance: float) -> float:
+    """The largest s in [0, 1] for which s x ``velocity`` (3,) approaches no face of the box faster than
+    one can brake to a stop ``tolerance`` beyond it: the last guard of the box, behind the joint-space
+    limits that can still turn the motion :func:`clip_to_box` allowed. Within the tolerance of a face
+    the hand slides along it (a little outward drift of the least squares passes); only motion that
+    would carry it past the tolerance is slowed, all joints alike."""
+    scale = 1.0
+    for i in range(len(position)):
+        fastest_up = braking_speed(max(upper[i] - position[i] + tolerance, 0.0), decel, 0.0)
+        fastest_down = braking_speed(max(position[i] - lower[i] + tolerance, 0.0), decel, 0.0)
+        if velocity[i] > fastest_up:
+            scale = min(scale, fastest_up / velocity[i])
+        elif -velocity[i] > fastest_down:
+            scale = min(scale, fastest_down / -velocity[i])
+    return scale
 
 
 @compiled(V(V, V))

@@ -28,6 +28,8 @@ class ServoParams:
     workspace_upper_m: tuple[float, float, float] = param((0.85, 0.4, 0.8), "grasp-frame box, world, upper corner")
     workspace_decel_m_s2: float = param(1.0, "braking at the box faces: approach speed <= sqrt(2 a d)")
     workspace_return_per_s: float = param(5.0, "speed back into the box per m outside it")
+    workspace_tolerance_m: float = param(0.002, "the last guard keeps the reference within this of the box "
+                                                "(the joint limits can turn the hand's motion)")
     refuse_outside_m: float = param(0.05, "a pose target farther than this outside the box is refused")
     joint_margin_rad: float = param(0.08, "the reference stops this far inside the joint position limits")
     velocity_fractions: Joints = param((0.8, 0.8, 0.8, 0.8, 0.5, 0.5, 0.5),
@@ -76,6 +78,8 @@ class ServoParams:
         if not self.feedforward_time_constant_s > 0.0:
             raise ParamError(f"must be above 0 s, not {self.feedforward_time_constant_s}",
                              "feedforward_time_constant_s")
+        if not 0.0 <= self.workspace_tolerance_m <= 0.05:
+            raise ParamError(f"must be within [0, 0.05] m, not {self.workspace_tolerance_m}", "workspace_tolerance_m")
 
 
 @dataclass(frozen=True)

@@ -39,12 +39,18 @@ from services.servo.compliance import UnknownProfile, find_profile, unwanted_for
 from services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
 from services.servo.hand import hand_motors
 from services.servo.joint_control import JointLoop, StallDetector
-from services.servo.limits import clip_to_box, clip_to_joint_range, limit_acceleration, scale_to_speed_limits
+from services.servo.limits import (
+    box_scale,
+    clip_to_box,
+    clip_to_joint_range,
+    joint_velocities_in_range,
+    limit_acceleration,
+    scale_to_speed_limits,
+)
 from services.servo.nullspace import away_from_table, toward_pose
 from services.servo.params import ServoParams, StandbyServoParams
 from services.servo.payload import Payload
 from services.servo.role import Role
-from services.servo.task_space import joint_velocities
 
 WAM = msgs.wam_state_t
 FAULTS = (WAM.SAFETY_FAULT_VELOCITY, WAM.SAFETY_FAULT_TIMEOUT, WAM.SAFETY_FAULT_TORQUE)
@@ -105,8 +111,8 @@ class Servo(Service):
         self.clearing = ""  # the metric that counts the clearing under way
         self.role = Role(p.standby, round(p.takeover_after_s * 1e6))
         self.ctx.metrics.update(targets=0, targets_refused=0, stopped=1.0, deadman_stops=0, stalled_joints=0,
-                                nonfinite_torques=0, state_gaps=0, watchdog_faults_cleared=0, operator_resets=0,
-                                commanding=0, takeovers=0, stepped_back=0)
+                                box_guarded_steps=0, nonfinite_torques=0, state_gaps=0, watchdog_faults_cleared=0,
+                                operator_resets=0, commanding=0, takeovers=0, stepped_back=0)
 
     # --- inputs -------------------------------------------------------------------------------------
 
@@ -215,15 +221,16 @@ class Servo(Service):
         secondary = np.zeros(7) if stopping else (
             toward_pose(self.q_ref, self.description.arm.neutral_rad, p.neutral_gain_per_s)
             + away_from_table(frames, p.table_height_m, p.elbow_margin_m, p.elbow_gain_per_m_s))
-        qd = joint_velocities(jac, twist, self.weights, p.damping_m2, secondary)
+        qd = joint_velocities_in_range(jac, twist, self.weights, p.damping_m2, secondary, self.q_ref,
+                                       *self.joint_range, self.accel_limits, p.workspace_return_per_s)
         contact = world_force(self.sensor_force, frames[-1][:3, :3]) - self.payload.weight_n
         force = unwanted_force(contact, self.profile)
         yielding = bool(np.count_nonzero(force))  # inside the deadband, as in most steps, nothing yields
         if yielding:
             yield_qd = yield_velocity(jac[:3], force, p.compliance_gain_rad_s_per_n_m * self.profile.gain_scale)
             self._move_goals(jac @ yield_qd * dt)
-            qd += yield_qd
-        qd = clip_to_joint_range(self.q_ref, qd, *self.joint_range, self.accel_limits, p.workspace_return_per_s)
+            qd = clip_to_joint_range(self.q_ref, qd + yield_qd, *self.joint_range, self.accel_limits,
+                                     p.workspace_return_per_s)
         qd = scale_to_speed_limits(qd, self.speed_limits)
         recovered = self.stall.update(self.loop.integral_torques(self.q_ref - q), qd, dt)
         qd = limit_acceleration(qd, self.qd_command, self.accel_limits, dt)
@@ -232,6 +239,10 @@ class Servo(Service):
             stalled = self.stall.stalled
             qd[stalled] = 0.0  # a stalled joint's reference waits where it stalled
             self.ctx.metrics["stalled_joints"] = int(stalled.sum())
+        guard = box_scale(pose[:3, 3], jac[:3] @ qd, *self.box, p.workspace_decel_m_s2, p.workspace_tolerance_m)
+        if guard < 1.0:
+            qd = qd * guard
+            self.ctx.metrics["box_guarded_steps"] += 1
         self.qd_command = qd
         self.q_ref = self.q_ref + qd * dt
         return qd, yielding
