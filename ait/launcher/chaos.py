@@ -11,6 +11,7 @@ hand moves (the simulated subject reaching), SIGKILLs the service's process (its
 watches the arm for ``WATCH_S`` from WAM_STATE (the arm's own clock, so that the listener's pauses
 do not count), and waits for the restarted service's first healthy heartbeat. Motion comes from
 the grasp frame's forward kinematics; a speed is taken over ``SPEED_WINDOW_US`` of the arm's time.
+The cases that run in lockstep (injected loss, adversarial users) are :mod:`.chaos_lockstep`'s.
 """
 
 import os
@@ -28,7 +29,6 @@ from ait import msgs
 from ait.contract import CHANNELS
 from ait.launcher.soak import Interrupted, _stopped_by_signals
 from ait.robot.description import load_description
-from ait.robot.kinematics import grasp_pose
 from ait.runtime.codecs import codec
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm, rig_url
@@ -40,6 +40,7 @@ from services import NAMES, load
 KILLED = ("servo", "assist", "decoder", "subject", "perception", "camera", "trials", "monitor",
           "emulator")
 CASES = ("kill", "malformed", "absurd")
+LOCKSTEP_CASES = ("loss", "adversarial")  # ait.launcher.chaos_lockstep's
 UPSTREAM = ("assist", "decoder", "subject")  # whose death must stop the hand (the servo's: the standby goes on)
 STOP_WITHIN_S = 0.3
 MOVING_M_S = 0.03  # a case starts once the hand moves this fast
@@ -129,7 +130,10 @@ class Listener:
     handler_errors: dict[str, int] = field(default_factory=lambda: defaultdict(int))
 
     def __post_init__(self):
-        self.description = load_description()
+        from ait.robot.kinematics import grasp_pose  # compiled: not imported by every `ait` command
+
+        description = load_description()
+        self.hand_position = lambda q: grasp_pose(description, q)[:3, 3]
         self.lc.subscribe("WAM_STATE", self._on_state)
         self.lc.subscribe("HEARTBEAT|TRIAL_EVENT", self._on_message)
 
@@ -137,7 +141,7 @@ class Listener:
         state = checked(channel, data)
         if state is None:  # a storm's
             return
-        hand = grasp_pose(self.description, np.array(state.position))[:3, 3]
+        hand = self.hand_position(np.array(state.position))
         self.states.append((state.utime, hand, state.safety, state.safety_reason))
         del self.states[:-5000]  # the last 10 s
         if state.safety in FAULTS and (not self.faults or self.faults[-1][1] != state.safety_reason):
@@ -332,11 +336,26 @@ def storm_report(result: Storm) -> str:
 
 
 def chaos(args, compose_path: Path) -> int:
-    """Every service of ``args.services`` killed ``args.repeats`` times mid-motion; the report."""
+    """The real-time cases of ``args.cases`` on a rig of their own, then the lockstep ones; the reports."""
+    if unknown := [case for case in args.cases if case not in (*CASES, *LOCKSTEP_CASES)]:
+        print(f"ait rig chaos: no case {', '.join(unknown)}; the cases are {', '.join((*CASES, *LOCKSTEP_CASES))}",
+              file=sys.stderr)
+        return 2
+    logs = compose_path.parent / "logs"
+    logs.mkdir(exist_ok=True)
+    stamp = time.strftime("chaos-%Y%m%d-%H%M%S")
+    status = realtime_chaos(args, compose_path, logs / f"{stamp}.out") if set(args.cases) & set(CASES) else 0
+    if status == 0 and set(args.cases) & set(LOCKSTEP_CASES):
+        from ait.launcher.chaos_lockstep import lockstep_chaos
+
+        status = lockstep_chaos(args, logs / stamp)
+    return status
+
+
+def realtime_chaos(args, compose_path: Path, output: Path) -> int:
+    """Every service of ``args.services`` killed ``args.repeats`` times mid-motion, then the storms; the report."""
     url = rig_url(args.rig_id)
     env = {**os.environ, "AIT_RIG_ID": str(args.rig_id), "LCM_DEFAULT_URL": ""}
-    (compose_path.parent / "logs").mkdir(exist_ok=True)
-    output = compose_path.parent / "logs" / time.strftime("chaos-%Y%m%d-%H%M%S.out")
     with open(output, "w") as rig_output, _stopped_by_signals():
         launcher = subprocess.Popen(
             [sys.executable, "-m", "ait.cli", "rig", "up", "--file", str(compose_path), "--except", "logger",

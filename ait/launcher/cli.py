@@ -25,8 +25,9 @@ import yaml
 from ait.bci.population import PROFILES
 from ait.calibration.quick import write_quick_decoder
 from ait.config_error import EXIT_CONFIG
-from ait.launcher.chaos import CASES, KILLED
+from ait.launcher.chaos import CASES, KILLED, LOCKSTEP_CASES
 from ait.launcher.chaos import chaos as chaos_rig
+from ait.launcher.chaos_lockstep import LOSSY_CHANNELS
 from ait.launcher.compose import ComposeError, ServiceSpec, load_compose
 from ait.launcher.soak import ARAT_OBJECTS
 from ait.launcher.soak import soak as soak_rig
@@ -85,9 +86,21 @@ def add_parser(subparsers) -> None:
     chaos.add_argument("--services", type=_names, default=KILLED, metavar="A,B",
                        help=f"services to kill, in turn (default {','.join(KILLED)}; servo: the one commanding)")
     chaos.add_argument("--cases", type=_names, default=CASES, metavar="A,B",
-                       help=f"what to do to the rig, in order (default {','.join(CASES)})")
+                       help=f"what to do to the rig, in order (default {','.join(CASES)}; in lockstep, on "
+                            f"rigs of their own: {','.join(LOCKSTEP_CASES)})")
     chaos.add_argument("--storm-messages", type=int, default=100_000, help="messages per storm (default 100000)")
     chaos.add_argument("--storm-rate", type=float, default=5000.0, help="storm messages per second (default 5000)")
+    chaos.add_argument("--loss", type=float, default=0.2, help="loss: the share of messages lost (default 0.2)")
+    chaos.add_argument("--loss-channels", type=_names, default=LOSSY_CHANNELS, metavar="A,B",
+                       help=f"loss: on these channels (default {','.join(LOSSY_CHANNELS)})")
+    chaos.add_argument("--loss-trials", type=int, default=3, help="loss: AIT trials per ARAT object (default 3)")
+    chaos.add_argument("--adversarial-trials", type=int, default=200, help="adversarial: trials, half DC and half "
+                                                                           "AIT (default 200)")
+    chaos.add_argument("--adversarial-seconds", type=float, default=20.0, help="adversarial: each trial's length "
+                                                                               "(default 20 s)")
+    chaos.add_argument("--seed", type=int, default=0, help="the lockstep cases' seed (default 0)")
+    chaos.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                       help="the lockstep cases' worker processes (default: one per core)")
     chaos.add_argument("--rig-id", type=int, default=7, help="the chaos rig's own id (AIT_RIG_ID; default 7)")
     chaos.add_argument("--file", type=Path, help="compose file (default: ./compose.yaml, else the repo's)")
     add_rig_args(chaos)

@@ -14,7 +14,7 @@ seed, and one block does not change when another is added.
 """
 
 import zlib
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,6 +25,7 @@ from ait.bci.population import PROFILES, SubjectProfile
 from ait.model_library.scenes import load_scene
 from ait.rig.config import RigConfig
 from ait.rig.lockstep import compose
+from ait.runtime.lockstep import Lockstep
 from ait.runtime.params import ParamError
 from ait.study.protocols import PROTOCOLS, release_area_m
 from ait.study.recorder import CHANNEL_REGEX, Recorder, Trial
@@ -110,15 +111,19 @@ def block_rig(config: StudyConfig, obj: str, mode: str, decoder_path: Path | Non
 
 
 def run_block(config: StudyConfig, obj: str, mode: str, decoder_path: Path,
-              on_progress: Callable[[int, float], None] | None = None) -> list[tuple[dict, Trial]]:
+              on_progress: Callable[[int, float], None] | None = None,
+              attach: Sequence[Callable[[Lockstep], None]] = ()) -> list[tuple[dict, Trial]]:
     """One object in one mode: every trial's record and path. ``on_progress(trials ended, virtual s)``
-    after each virtual second."""
+    after each virtual second; each of ``attach`` is called with the block's rig before it starts
+    (a watch that taps it or looks inside)."""
     recorder = Recorder()
     rig = block_rig(config, obj, mode, decoder_path)
     experimenter = rig.params_of(load(config.experimenter).name)
     limit_s = config.time_limit_s or getattr(experimenter, "time_limit_s", DEFAULT_TIME_LIMIT_S)
     with compose(rig) as sim:
         sim.tap(CHANNEL_REGEX, recorder.on_message)
+        for watcher in attach:
+            watcher(sim)
         end = sim.now + round(config.trials * (limit_s + SLACK_PER_TRIAL_S) * 1e6)
         start = sim.now
 
