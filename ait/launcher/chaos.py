@@ -289,6 +289,16 @@ def storm_case(listener: Listener, kind: str, count: int, rate_hz: float, seed: 
 
 # --- the report ---------------------------------------------------------------------------------------------
 
+def fault_kind(reason: str) -> str:
+    """An arm fault's reason without its figures: "J7 over-speed" for "J7 at 2.54 rad/s (limit 2.50)",
+    "J2 torque" for "J2 commanded 95.0 N m", "no WAM_COMMAND" for "no WAM_COMMAND for 51 ms"."""
+    if " rad/s " in reason:
+        return reason.split(" at ")[0] + " over-speed"
+    if " commanded " in reason:
+        return reason.split(" commanded ")[0] + " torque"
+    return reason.split(" for ")[0]
+
+
 def _span(values: list[float], unit: str, scale: float = 1.0) -> str:
     if not values:
         return "-"
@@ -310,7 +320,7 @@ def report(cases: list[Case], skipped: list[str], listener: Listener) -> str:
         faults = defaultdict(int)
         for case in mine:
             for reason in case.faults:
-                faults[reason.split(" at ")[0].split(" for ")[0]] += 1
+                faults[fault_kind(reason)] += 1
         lines.append(f"{name:<14} {len(mine):>2}  {stop:>16}  {_span([c.path_m for c in mine], 'mm', 1e3):>18}  "
                      f"{_span([c.restart_s for c in mine if c.restart_s is not None], 's'):>16}  "
                      + (", ".join(f"{reason} x{n}" for reason, n in faults.items()) or "none"))

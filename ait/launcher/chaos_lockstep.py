@@ -23,6 +23,7 @@ import multiprocessing
 import subprocess
 import sys
 import zlib
+from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +32,7 @@ import numpy as np
 import yaml
 
 from ait import msgs
+from ait.launcher.chaos import fault_kind
 from ait.robot.description import load_description
 from ait.validation import MAX_USER_SPEED_M_S
 
@@ -142,17 +144,23 @@ def watch(rig) -> LimitWatch:
 
 # --- the cases -----------------------------------------------------------------------------------------------
 
-def adversarial_trial(seed: int, pair: int, mode: str, seconds: float, folder: Path) -> dict:
-    """One adversarial trial: the pair's script, in ``mode``, for ``seconds`` of rig time."""
-    from ait.model_library.scenes import load_scene
+def adversarial_rig():
+    """The adversarial trials' rig, before ``--config`` and ``--set``: the user is scripted teleop."""
     from ait.rig.config import RigConfig
+
+    return RigConfig(services=ADVERSARIAL_SERVICES, objects_from="ground_truth")
+
+
+def adversarial_trial(base, seed: int, pair: int, mode: str, seconds: float, folder: Path) -> dict:
+    """One adversarial trial on the rig config ``base``: the pair's script, in ``mode``, for ``seconds``."""
+    from ait.model_library.scenes import load_scene
     from ait.rig.lockstep import compose
 
     script = folder / f"script_{pair:03d}.yaml"
     if not script.exists():
         script.write_text(yaml.safe_dump(adversarial_script(np.random.default_rng(pair_seed(seed, pair)), seconds)))
     scene = load_scene(ADVERSARIAL_SCENE)
-    rig = RigConfig(services=ADVERSARIAL_SERVICES, objects_from="ground_truth", seed=pair_seed(seed, pair)).updated(
+    rig = dataclasses.replace(base, seed=pair_seed(seed, pair)).updated(
         {"emulator": {"scene": scene.name, "start_pose": scene.robot_start}, "assist": {"mode": mode},
          "teleop": {"device": "script", "script_path": str(script), "loop": False}}, "adversarial")
     watcher = watch(rig)
@@ -182,19 +190,19 @@ def run_all(jobs: int, calls: list[tuple]) -> list:
         return [future.result() for future in futures]
 
 
-def adversarial_case(seed: int, trials: int, seconds: float, folder: Path, jobs: int) -> list[dict]:
+def adversarial_case(base, seed: int, trials: int, seconds: float, folder: Path, jobs: int) -> list[dict]:
     folder.mkdir(parents=True, exist_ok=True)
-    return run_all(jobs, [(adversarial_trial, seed, index // 2, ("dc", "ait")[index % 2], seconds, folder)
+    return run_all(jobs, [(adversarial_trial, base, seed, index // 2, ("dc", "ait")[index % 2], seconds, folder)
                           for index in range(trials)])
 
 
-def loss_case(seed: int, fraction: float, channels: tuple[str, ...], trials: int, folder: Path,
+def loss_case(base, seed: int, fraction: float, channels: tuple[str, ...], trials: int, folder: Path,
               jobs: int) -> list[dict]:
-    """Every ARAT object's AIT block, without then with the loss, on the same seeds."""
+    """Every ARAT object's AIT block on the study rig ``base``, without then with the loss, on the same seeds."""
     from ait.study.protocols import ARAT_OBJECTS
     from ait.study.runner import StudyConfig, decoder_file
 
-    lossless = StudyConfig(protocol="arat", subject=1, modes=("ait",), trials=trials, seed=seed)
+    lossless = StudyConfig(protocol="arat", subject=1, modes=("ait",), trials=trials, seed=seed, rig=base)
     lossy = dataclasses.replace(lossless, rig=lossless.rig.updated(
         {"inject_loss": dict.fromkeys(channels, fraction)}, "--loss"))
     decoder_path = decoder_file(lossless.profile, seed, folder)
@@ -205,19 +213,22 @@ def loss_case(seed: int, fraction: float, channels: tuple[str, ...], trials: int
 # --- the report ---------------------------------------------------------------------------------------------
 
 def adversarial_report(results: list[dict], seconds: float) -> str:
-    faults = sorted({reason for r in results for reason in r["faults"]})
+    kinds = Counter(fault_kind(reason) for r in results for reason in r["faults"])
+    faulted = {mode: sum(bool(r["faults"]) for r in results if r["mode"] == mode) for mode in ("dc", "ait")}
     lines = [f"adversarial users: {len(results)} trials of {seconds:g} s (full speed {FULL_SPEED_M_S:.1f} m/s in "
              f"random directions, random grasps; {sum(r['mode'] == 'dc' for r in results)} DC, "
              f"{sum(r['mode'] == 'ait' for r in results)} AIT on one script per pair)",
-             f"  violations: {sum(r['violations'] for r in results)}; farthest past a joint limit "
-             f"{max(r['joint_excursion_rad'] for r in results) * 1e3:.1f} mrad; outside the workspace box: the "
+             f"  violations in {sum(bool(r['violations']) for r in results)} trials: a joint past its limit in "
+             f"{sum(r['joint_excursion_rad'] > 0 for r in results)} (farthest "
+             f"{max(r['joint_excursion_rad'] for r in results) * 1e3:.1f} mrad), the reference past the box in "
+             f"{sum(r['violations'] - (r['joint_excursion_rad'] > 0) for r in results)}; outside the box at most: the "
              f"reference {max(r['reference_excursion_m'] for r in results) * 1e3:.1f} mm, the measured hand "
              f"{max(r['box_excursion_m'] for r in results) * 1e3:.1f} mm (over {MEASURED_OVER_M * 1e3:.0f} mm in "
              f"{sum(r['box_excursion_m'] > MEASURED_OVER_M for r in results)} trials)",
              f"  peak wrist force: p50 {np.median([r['peak_force_n'] for r in results]):.0f} N, max "
              f"{max(r['peak_force_n'] for r in results):.0f} N",
-             f"  arm faults: {sum(bool(r['faults']) for r in results)} trials"
-             + (f" ({'; '.join(faults)})" if faults else "")
+             f"  arm faults: {sum(faulted.values())} trials (DC {faulted['dc']}, AIT {faulted['ait']})"
+             + (": " + ", ".join(f"{kind} {n}" for kind, n in kinds.most_common()) if kinds else "")
              + f"; handler errors: {sum(r['handler_errors'] for r in results)}"]
     return "\n".join(lines) + "\n"
 
@@ -238,18 +249,25 @@ def loss_report(results: list[dict], fraction: float, channels: tuple[str, ...])
 
 def lockstep_chaos(args, folder: Path) -> int:
     """The lockstep cases of ``args.cases``, in order; each one's results and how to redo them in ``folder``."""
+    from ait.rig.config import RigConfig
+    from ait.study.runner import study_rig
+
     folder.mkdir(parents=True, exist_ok=True)
     for case in args.cases:
+        # --config and --set over each case's own rig, whose services and OBJECTS source are its own
+        base = RigConfig.load(args.config, args.overrides, study_rig() if case == "loss" else adversarial_rig(),
+                              fixed=("services", "objects_from"))
         if case == "loss":
-            results = loss_case(args.seed, args.loss, args.loss_channels, args.loss_trials, folder, args.jobs)
+            results = loss_case(base, args.seed, args.loss, args.loss_channels, args.loss_trials, folder, args.jobs)
             text = loss_report(results, args.loss, args.loss_channels)
         elif case == "adversarial":
-            results = adversarial_case(args.seed, args.adversarial_trials, args.adversarial_seconds,
+            results = adversarial_case(base, args.seed, args.adversarial_trials, args.adversarial_seconds,
                                        folder / "adversarial", args.jobs)
             text = adversarial_report(results, args.adversarial_seconds)
         else:
             continue
-        (folder / f"{case}.yaml").write_text(yaml.safe_dump({**provenance(), "results": results}, sort_keys=False))
+        (folder / f"{case}.yaml").write_text(yaml.safe_dump({**provenance(), "rig": base.as_mapping(),
+                                                             "results": results}, sort_keys=False))
         print(text, end="", flush=True)
     print(f"the lockstep cases' results: {folder}")
     return 0

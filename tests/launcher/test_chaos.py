@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ait.launcher.chaos import path_after_m, speeds, time_to_stop_s
+from ait.launcher.chaos import fault_kind, path_after_m, speeds, time_to_stop_s
 
 T_US = np.arange(0, 600_000, 2_000, dtype=np.int64)  # 0.6 s of 500 Hz samples
 
@@ -45,3 +45,9 @@ def test_the_path_after_a_kill_is_its_length_over_the_span():
     path = braking_path()
     assert path_after_m(T_US, path, kill_us=50_000, span_s=0.1) == pytest.approx(0.1 * 0.1 - 0.5 * 0.01)
     assert path_after_m(T_US, path, kill_us=160_000, span_s=0.5) == 0.0
+
+
+def test_a_fault_is_counted_by_its_kind_not_its_figures():
+    assert fault_kind("J7 at -2.89 rad/s (limit 2.50)") == "J7 over-speed"
+    assert fault_kind("J2 commanded 95.0 N m") == "J2 torque"
+    assert fault_kind("no WAM_COMMAND for 51 ms") == "no WAM_COMMAND"

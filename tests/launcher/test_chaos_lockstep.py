@@ -10,6 +10,7 @@ import yaml
 from ait.launcher.chaos_lockstep import (
     FULL_SPEED_M_S,
     SEGMENT_S,
+    adversarial_rig,
     adversarial_script,
     adversarial_trial,
     excursion,
@@ -46,12 +47,12 @@ def test_an_adversarial_script_goes_at_full_speed_in_random_directions_and_teleo
 
 @pytest.mark.slow
 def test_an_adversarial_user_keeps_the_arm_within_its_limits_in_both_modes(tmp_path):
-    results = [adversarial_trial(seed=0, pair=0, mode=mode, seconds=6.0, folder=tmp_path) for mode in ("dc", "ait")]
+    results = [adversarial_trial(adversarial_rig(), 0, 0, mode, 6.0, tmp_path) for mode in ("dc", "ait")]
     for result in results:
         assert result["samples"] == 3000 and result["handler_errors"] == 0
         assert result["violations"] == 0 and result["faults"] == [], result
     assert len(list(tmp_path.glob("script_*.yaml"))) == 1, "one script for the pair"
-    again = adversarial_trial(seed=0, pair=0, mode="dc", seconds=6.0, folder=tmp_path)
+    again = adversarial_trial(adversarial_rig(), 0, 0, "dc", 6.0, tmp_path)
     assert again == results[0], "reproducible for a seed"
 
 
