@@ -32,7 +32,7 @@ import numpy as np
 import yaml
 
 from ait import msgs
-from ait.launcher.chaos import fault_kind
+from ait.launcher.chaos import FAULTS, WAM, fault_kind
 from ait.robot.description import load_description
 from ait.validation import MAX_USER_SPEED_M_S
 
@@ -43,8 +43,6 @@ FULL_SPEED_M_S = MAX_USER_SPEED_M_S * (1 - 1e-9)  # as the decoder clips: the co
 SEGMENT_S = (0.3, 2.0)  # an adversarial script's segments last this long, uniformly
 ADVERSARIAL_SCENE = "arat_cube_50mm"
 ADVERSARIAL_SERVICES = ("emulator", "servo", "assist", "teleop")  # OBJECTS from the ground-truth stand-in
-WAM = msgs.wam_state_t
-FAULTS = (WAM.SAFETY_FAULT_VELOCITY, WAM.SAFETY_FAULT_TIMEOUT, WAM.SAFETY_FAULT_TORQUE)
 
 
 # --- pure parts -----------------------------------------------------------------------------------------
