@@ -9,6 +9,10 @@ from dataclasses import dataclass
 
 from ait import msgs
 
+# WAM_STATE's safety states in which the arm is faulted (its motors shorted), with a word for each
+ARM_FAULTS = {msgs.wam_state_t.SAFETY_FAULT_VELOCITY: "velocity", msgs.wam_state_t.SAFETY_FAULT_TIMEOUT: "watchdog",
+              msgs.wam_state_t.SAFETY_FAULT_TORQUE: "torque"}
+
 
 @dataclass(frozen=True)
 class Channel:

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ait import msgs
-from ait.contract import CHANNELS
+from ait.contract import ARM_FAULTS, CHANNELS
 from ait.launcher.soak import Interrupted, _stopped_by_signals
 from ait.robot.description import load_description
 from ait.runtime.codecs import codec
@@ -55,7 +55,6 @@ START_TIMEOUT_S = 180.0
 STORM_BATCH_S = 0.01  # a storm is sent in batches this far apart
 HEARTBEAT_WAIT_S = 2.5  # after a storm, for every service's heartbeat to count all of it
 WAM = msgs.wam_state_t
-FAULTS = (WAM.SAFETY_FAULT_VELOCITY, WAM.SAFETY_FAULT_TIMEOUT, WAM.SAFETY_FAULT_TORQUE)
 
 
 # --- what a kill cost, from the arm's samples (pure) -------------------------------------------------
@@ -144,7 +143,7 @@ class Listener:
         hand = self.hand_position(np.array(state.position))
         self.states.append((state.utime, hand, state.safety, state.safety_reason))
         del self.states[:-5000]  # the last 10 s
-        if state.safety in FAULTS and (not self.faults or self.faults[-1][1] != state.safety_reason):
+        if state.safety in ARM_FAULTS and (not self.faults or self.faults[-1][1] != state.safety_reason):
             self.faults.append((state.utime, state.safety_reason))
 
     def faults_since(self, utime: int) -> list[str]:

@@ -32,7 +32,8 @@ import numpy as np
 import yaml
 
 from ait import msgs
-from ait.launcher.chaos import FAULTS, WAM, fault_kind
+from ait.contract import ARM_FAULTS
+from ait.launcher.chaos import WAM, fault_kind
 from ait.robot.description import load_description
 from ait.validation import MAX_USER_SPEED_M_S
 
@@ -104,7 +105,7 @@ class LimitWatch:
         if channel == "WAM_STATE":
             state = msgs.wam_state_t.decode(data)
             self.samples += 1
-            if state.safety in FAULTS:
+            if state.safety in ARM_FAULTS:
                 self.faults.add(state.safety_reason)
             if state.safety != WAM.SAFETY_ACTIVE:  # a faulted arm sags on its shorted motors: the fault is the finding
                 return

@@ -28,6 +28,7 @@ import lcm
 import numpy as np
 
 from ait import msgs
+from ait.contract import ARM_FAULTS
 from ait.rig.config import RigConfig
 from ait.runtime.realtime import wall_utime
 from ait.runtime.transport import open_lcm
@@ -39,8 +40,6 @@ from services import load
 
 ARAT_OBJECTS = PROTOCOLS["arat"].objects
 WAM = msgs.wam_state_t
-FAULTS = {WAM.SAFETY_FAULT_VELOCITY: "velocity", WAM.SAFETY_FAULT_TIMEOUT: "watchdog",
-          WAM.SAFETY_FAULT_TORQUE: "torque"}
 ENDINGS = {msgs.trial_event_t.EVENT_SUCCESS: "success", msgs.trial_event_t.EVENT_FAILURE: "failure",
            msgs.trial_event_t.EVENT_TIMEOUT: "timeout", msgs.trial_event_t.EVENT_ABORTED: "aborted (run again)"}
 START_TIMEOUT_S = 180.0  # for every service to run: the first start of perception builds its templates
@@ -111,8 +110,8 @@ class Observed:
         if channel == "WAM_STATE":
             state = WAM.decode(data)
             self.states_per_second[arrival_us // 1_000_000] += 1
-            if state.safety in FAULTS and state.safety != self._safety:
-                self.faults[FAULTS[state.safety], _cause(state.safety_reason)] += 1
+            if state.safety in ARM_FAULTS and state.safety != self._safety:
+                self.faults[ARM_FAULTS[state.safety], _cause(state.safety_reason)] += 1
                 self.fault_log.append(f"{(arrival_us - self._first_us) / 1e6:.1f} s in, {self._trial}: "
                                       f"{state.safety_reason}")
             self._safety = state.safety

@@ -12,12 +12,11 @@ import sys
 import time
 
 from ait import msgs
-from ait.contract import channel
+from ait.contract import ARM_FAULTS, channel
 from ait.runtime.transport import LcmUnavailable, bus_url, open_lcm
 from ait.validation import MAX_OPERATOR_NAME_CHARS
 
 WAM = msgs.wam_state_t
-FAULTS = (WAM.SAFETY_FAULT_VELOCITY, WAM.SAFETY_FAULT_TIMEOUT, WAM.SAFETY_FAULT_TORQUE)
 SAFETY_NAMES = {getattr(WAM, name): name.removeprefix("SAFETY_").lower().replace("_", " ")
                 for name in dir(WAM) if name.startswith("SAFETY_")}
 ASK_EVERY_S = 0.5  # the request again while the arm stays faulted (a servo restarting missed it)
@@ -61,7 +60,7 @@ def reset_arm(url: str | None, timeout_s: float, operator: str) -> tuple[bool, s
             if not states:
                 continue
             state = states[-1]
-            if state.safety not in FAULTS:
+            if state.safety not in ARM_FAULTS:
                 return True, (f"the arm is back ({SAFETY_NAMES[state.safety]}); it was faulted: {fault}" if fault
                               else f"the arm is not faulted ({SAFETY_NAMES[state.safety]}): nothing to reset")
             fault = state.safety_reason

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ait import msgs
+from ait.contract import ARM_FAULTS
 from ait.robot.description import load_description
 from ait.robot.kinematics import (
     flange_pose,
@@ -53,7 +54,6 @@ from services.servo.payload import Payload
 from services.servo.role import Role
 
 WAM = msgs.wam_state_t
-FAULTS = (WAM.SAFETY_FAULT_VELOCITY, WAM.SAFETY_FAULT_TIMEOUT, WAM.SAFETY_FAULT_TORQUE)
 CONTROL_PERIOD_S = 0.002  # WAM_STATE's period: the first step's dt
 # a state further from the last than the arm's watchdog (50 ms: it has faulted meanwhile, and is
 # taken up again from where it is), or not after it (a spoofed or replayed stamp), moves the
@@ -288,7 +288,7 @@ class Servo(Service):
     def _clears_fault(self, msg: msgs.wam_state_t) -> bool:
         """Whether this command clears the arm's fault; every command does until the arm is back
         (a target's redone step replaces the command that carried it)."""
-        if msg.safety not in FAULTS:
+        if msg.safety not in ARM_FAULTS:
             return False
         if self.operator_reset:
             self.clearing = "operator_resets"
@@ -299,7 +299,7 @@ class Servo(Service):
         return True
 
     def _report_arm(self, msg: msgs.wam_state_t) -> None:
-        fault = msg.safety_reason if msg.safety in FAULTS else ""
+        fault = msg.safety_reason if msg.safety in ARM_FAULTS else ""
         if self.arm_fault and not fault:  # the arm is back
             if self.clearing:
                 self.ctx.metrics[self.clearing] += 1

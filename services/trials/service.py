@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ait import msgs
+from ait.contract import ARM_FAULTS
 from ait.model_library import Placement, scene_names
 from ait.robot.grip import fingers_touching
 from ait.runtime import Input, ParamError, Periodic, Service, Trouble, param
@@ -55,8 +56,6 @@ from services.trials.scoring import EVENT_NAMES, Event, Rules, Scorer, Seen
 
 E, C, T = msgs.trial_event_t, msgs.sim_control_t, msgs.task_t
 MODES = ("ait", "dc")
-FAULTS = (msgs.wam_state_t.SAFETY_FAULT_VELOCITY, msgs.wam_state_t.SAFETY_FAULT_TIMEOUT,
-          msgs.wam_state_t.SAFETY_FAULT_TORQUE)
 
 
 @dataclass(frozen=True)
@@ -174,7 +173,7 @@ class Trials(Service):
                                   f"the assist runs {actual}, the trials are labelled {self.params.mode}")
 
     def on_arm_state(self, msg: msgs.wam_state_t, now: int) -> None:
-        self.arm_fault = msg.safety_reason if msg.safety in FAULTS else ""
+        self.arm_fault = msg.safety_reason if msg.safety in ARM_FAULTS else ""
         if self.arm_fault and self.phase in ("running", "replacing"):
             self._abort(f"arm faulted: {self.arm_fault}", now)
 
