@@ -50,8 +50,9 @@ x-service: &service
 x-realtime: &realtime
   cap_add: [SYS_NICE]
 
-# each healthcheck is an `ait health` process in the container (about 0.3 s of CPU): every 30 s, so
-# that the ten of them take 9 % of a core, not 27 %
+# each healthcheck is an `ait health` process in the container (about 0.2 s of CPU: it loads the bus
+# and the heartbeat only), every 30 s; the ten come in bursts, which took the camera's frames when
+# each loaded the whole of ait (0.5 s)
 services:
   logger:
     <<: *service

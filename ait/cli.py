@@ -1,7 +1,10 @@
 """The ``ait`` command: one entry point for everything a user of the rig does.
 
-Each subcommand lives in its own module, which exposes ``add_parser(subparsers)``; modules are
-imported when the command line is parsed, so ``ait --help`` stays fast enough to call from scripts.
+Each subcommand lives in its own module, which exposes ``add_parser(subparsers)``. A command line
+that names a command imports that command's module only: ``ait health``, each container's
+healthcheck every 30 s, then costs 0.1 s of CPU, not the 0.5 s of importing everything (ten of them
+at once took the camera's frames). ``ait --help`` and a command line without a known command import
+them all.
 """
 
 import argparse
@@ -14,31 +17,36 @@ import sys
 # one thread); one thread also keeps the sums' order, so results, the same on any machine
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-SUBCOMMANDS = (
-    "ait.runtime.cli",      # ait run, ait lockstep, ait services
-    "ait.launcher.cli",     # ait rig up | check
-    "ait.tools.health",     # ait health
-    "ait.tools.record",     # ait record (lcm-logger)
-    "ait.tools.logs",       # ait log
-    "ait.tools.latency",    # ait latency
-    "ait.tools.replay",     # ait replay
-    "ait.tools.spy",        # ait spy
-    "ait.tools.msggen",     # ait msgs
-    "ait.calibration.cli",  # ait calibrate
-    "ait.study.cli",        # ait study
-)
+COMMANDS = {  # command: the module that adds its parser (a module may add several)
+    "run": "ait.runtime.cli",
+    "lockstep": "ait.runtime.cli",
+    "services": "ait.runtime.cli",
+    "rig": "ait.launcher.cli",  # ait rig up | config | soak | chaos | check | reset
+    "health": "ait.tools.health",
+    "record": "ait.tools.record",  # lcm-logger
+    "log": "ait.tools.logs",
+    "latency": "ait.tools.latency",
+    "replay": "ait.tools.replay",
+    "spy": "ait.tools.spy",
+    "msgs": "ait.tools.msggen",
+    "calibrate": "ait.calibration.cli",
+    "study": "ait.study.cli",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of ``command`` alone, or of every command (None, or a name that is none)."""
     parser = argparse.ArgumentParser(prog="ait", description=__doc__.splitlines()[0])
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in SUBCOMMANDS:
+    modules = [COMMANDS[command]] if command in COMMANDS else COMMANDS.values()
+    for module in dict.fromkeys(modules):
         importlib.import_module(module).add_parser(subparsers)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser(argv[0] if argv else None).parse_args(argv)
     from ait.runtime.transport import LcmUnavailable  # (loaded by the parser's modules, after OpenBLAS's setting)
 
     try:

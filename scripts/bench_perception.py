@@ -80,7 +80,7 @@ def frame_times_ms(width: int, height: int, frames: int) -> tuple[np.ndarray, in
     wam = msgs.wam_state_t()
     wam.position, wam.velocity, wam.torque = arm_rad, [0.0] * 7, [0.0] * 7
     wam.safety, wam.safety_reason = msgs.wam_state_t.SAFETY_ACTIVE, ""
-    host.deliver("WAM_STATE", wam.encode(), 0)
+    host.deliver("ARM_STATE", wam.encode(), 0)
     metrics, times = host.service.ctx.metrics, []
     for i, payload in enumerate(payloads):
         now = (i + 1) * FRAME_US

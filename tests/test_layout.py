@@ -83,3 +83,15 @@ def test_ait_run_monitor_loads_neither_pybullet_nor_open3d():
     imported = {line.rsplit("|", 1)[1].strip() for line in err.splitlines() if line.startswith("import time:")}
     assert "services.monitor.service" in imported, err[-2000:]
     assert not [name for name in imported if name.split(".")[0] in HEAVY]
+
+
+def test_ait_health_loads_only_the_bus_and_the_heartbeat():
+    """Each container's healthcheck runs ``ait health`` every 30 s: ten loading numpy and the lockstep
+    runner at once took the camera's CPU, and 13 % of its frames (the container check, CI)."""
+    result = subprocess.run([sys.executable, "-X", "importtime", "-m", "ait.cli", "health", "nobody", "--url",
+                             "memq://", "--timeout-s", "0.01"], capture_output=True, text=True, timeout=30)
+    imported = {line.rsplit("|", 1)[1].strip() for line in result.stderr.splitlines()
+                if line.startswith("import time:")}
+    assert "ait.runtime.transport" in imported and "no heartbeat from nobody" in result.stderr, result.stderr[-2000:]
+    assert not [name for name in imported if name.split(".")[0] in HEAVY + ("numpy", "scipy")]
+    assert not [name for name in imported if name.startswith(("ait.runtime.lockstep", "ait.launcher", "services."))]
