@@ -25,7 +25,8 @@ HOPS = (
     ("USER_COMMAND", "SERVO_TARGET"),
     ("SERVO_TARGET", "WAM_COMMAND"),
     ("WAM_COMMAND", "WAM_STATE"),
-    ("NEURAL_BINS", "WAM_STATE"),  # end to end: a bin to the first torque it caused
+    ("NEURAL_BINS", "WAM_COMMAND"),  # end to end: a bin to the first torque it caused
+    ("NEURAL_BINS", "WAM_STATE"),  # ... and to the arm's state that applied that torque
     ("WAM_STATE", "WAM_COMMAND"),  # the servo's step
     ("CAMERA_RGBD", "OBJECTS"),
     ("OBJECTS", "SERVO_TARGET"),
@@ -68,8 +69,8 @@ class Hops:
     def add(self, channel: str, arrival_us: int, msg) -> None:
         match channel:
             case "NEURAL_BINS":
-                self._sent(channel, "USER_COMMAND", msg.utime, arrival_us)
-                self._sent(channel, "WAM_STATE", msg.utime, arrival_us)
+                for downstream in ("USER_COMMAND", "WAM_COMMAND", "WAM_STATE"):
+                    self._sent(channel, downstream, msg.utime, arrival_us)
             case "USER_COMMAND":
                 self._answered("NEURAL_BINS", channel, msg.utime, arrival_us)
                 self._sent(channel, "SERVO_TARGET", msg.utime, arrival_us)
@@ -80,6 +81,7 @@ class Hops:
                 self._objects.clear()
             case "WAM_COMMAND":
                 self._answered("SERVO_TARGET", channel, msg.cause_utime, arrival_us)
+                self._answered("NEURAL_BINS", channel, msg.cause_utime, arrival_us)
                 self._answered("WAM_STATE", channel, msg.state_utime, arrival_us)
                 self._sent(channel, "WAM_STATE", msg.utime, arrival_us)
                 self._commands.put(msg.utime, arrival_us, msg.cause_utime)

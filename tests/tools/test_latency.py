@@ -45,7 +45,8 @@ def test_every_hop_is_timed_from_the_cause_its_message_names():
     figures = {(f.upstream, f.downstream): f for f in measure(chain(1_000, 10_000) + chain(31_000, 40_000))}
     expected_ms = {("NEURAL_BINS", "USER_COMMAND"): 0.3, ("USER_COMMAND", "SERVO_TARGET"): 0.2,
                    ("SERVO_TARGET", "WAM_COMMAND"): 2.0, ("WAM_COMMAND", "WAM_STATE"): 2.0,
-                   ("NEURAL_BINS", "WAM_STATE"): 4.5, ("WAM_STATE", "WAM_COMMAND"): 0.1}
+                   ("NEURAL_BINS", "WAM_COMMAND"): 2.5, ("NEURAL_BINS", "WAM_STATE"): 4.5,
+                   ("WAM_STATE", "WAM_COMMAND"): 0.1}
     assert {hop: (f.count, f.p50_ms, f.max_ms) for hop, f in figures.items()} == \
         {hop: (2, pytest.approx(ms), pytest.approx(ms)) for hop, ms in expected_ms.items()}
 
@@ -55,7 +56,7 @@ def test_only_the_first_answer_counts():
     again = message(msgs.wam_command_t, utime=13_480, cause_utime=1_000)  # the same target, the next step
     events.append(Event("WAM_COMMAND", 13_500, again.encode()))
     figures = {(f.upstream, f.downstream): f for f in measure(events)}
-    assert figures["SERVO_TARGET", "WAM_COMMAND"].count == 1
+    assert figures["SERVO_TARGET", "WAM_COMMAND"].count == figures["NEURAL_BINS", "WAM_COMMAND"].count == 1
 
 
 def test_objects_are_timed_to_their_frame_and_to_the_next_target():
