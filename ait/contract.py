@@ -21,6 +21,9 @@ class Channel:
     rate_hz: float | None  # the rate it is published at (the BCI chain's: subject 2's bins); None: on demand
     doc: str
     simulation_only: bool = False
+    # its utime is the publisher's clock when it was sent (a real-time receiver refuses one far from
+    # its own clock: ait.runtime.host); False for an instruction sent again with the utime it had
+    fresh_utime: bool = True
 
 
 def _channels(*channels: Channel) -> dict[str, Channel]:
@@ -44,7 +47,8 @@ CHANNELS: dict[str, Channel] = _channels(
     Channel("SIM_TRUTH", msgs.sim_truth_t, 50.0, "ground-truth object poses and contacts", simulation_only=True),
     Channel("SIM_CONTROL", msgs.sim_control_t, None, "reset, spawn, remove or place objects", simulation_only=True),
     Channel("SIM_EVENT", msgs.sim_event_t, None, "answer to each SIM_CONTROL request", simulation_only=True),
-    Channel("TASK", msgs.task_t, None, "the experimenter's instruction to the subject"),
+    Channel("TASK", msgs.task_t, None, "the experimenter's instruction to the subject, sent again unchanged",
+            fresh_utime=False),
     Channel("TRIAL_EVENT", msgs.trial_event_t, None, "trial start, grasp, drop, transfer, success, timeout"),
     Channel("HEARTBEAT", msgs.heartbeat_t, 1.0, "liveness, rates, lateness, rejects of every service"),
     Channel("OPERATOR", msgs.operator_command_t, None, "a person's requests to the rig: reset the arm's fault"),

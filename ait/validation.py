@@ -39,6 +39,11 @@ MAX_JOINT_SPEED_RAD_S = 25.0  # the fastest joints' limit, 2.5 rad/s
 MAX_JOINT_TORQUE_N_M = 600.0  # the strongest motor's, J2's 60 N m
 MAX_WRIST_FORCE_N = 2000.0  # per axis
 MAX_WRIST_TORQUE_N_M = 200.0  # per axis
+# Positions, world frame (the WAM's base): a pose the arm is sent to lies within its reach (the grasp
+# point is at most 1.4 m from the base), and what is seen or placed lies within the lab (the camera's
+# depth ends at 4 m). The simulator's truth has no bound: an object that falls off the table falls on.
+MAX_REACH_M = 1.5
+MAX_SCENE_M = 10.0
 MAX_STRING_CHARS = 4096  # any string field (a heartbeat's detail lists every service's problem)
 MAX_OPERATOR_NAME_CHARS = 64
 SERVICE_NAME = re.compile(r"[a-z][a-z0-9_]{0,39}")  # what a service's name looks like (services.NAMES)
@@ -175,6 +180,16 @@ def _norm_at_most(vector: Sequence[float], limit: float, field: str) -> None:
         raise InvalidMessage(f"{field} too large")
 
 
+def _within_reach(position: Sequence[float], field: str) -> None:
+    if not math.hypot(*position) <= MAX_REACH_M:
+        raise InvalidMessage(f"{field} out of reach")
+
+
+def _within_scene(position: Sequence[float], field: str) -> None:
+    if not math.hypot(*position) <= MAX_SCENE_M:
+        raise InvalidMessage(f"{field} outside the scene")
+
+
 # --- rules per type ----------------------------------------------------------------------------
 
 _SAFETY = _enum_values(msgs.wam_state_t, "SAFETY_")
@@ -190,6 +205,7 @@ _ACTIONS = _enum_values(msgs.task_t, "ACTION_")
 _EVENTS = _enum_values(msgs.trial_event_t, "EVENT_")
 _HEARTBEAT_STATES = _enum_values(msgs.heartbeat_t, "STATE_")
 _OPERATOR_OPS = _enum_values(msgs.operator_command_t, "OP_")
+_DESTINED_ACTIONS = frozenset({msgs.task_t.ACTION_REACH, msgs.task_t.ACTION_TRANSPORT})
 _MOTOR_MAX_RAD = (INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, INNER_LINK_MAX_RAD, SPREAD_MAX_RAD)
 _MODE_POSITION, _MODE_VELOCITY = msgs.hand_command_t.MODE_POSITION, msgs.hand_command_t.MODE_VELOCITY
 _TARGET_POSE, _HAND_PRESET = msgs.servo_target_t.TARGET_POSE, msgs.servo_target_t.HAND_PRESET
@@ -267,6 +283,7 @@ def _sim_control(m: msgs.sim_control_t) -> None:
         check(bool(m.type), "empty type")
     if m.op in (msgs.sim_control_t.OP_SPAWN, msgs.sim_control_t.OP_PLACE):
         _unit_quaternion(m.orientation, "orientation")
+        _within_scene(m.position, "position")
 
 
 def _camera_rgbd(m: msgs.camera_rgbd_t) -> None:
@@ -280,6 +297,7 @@ def _camera_rgbd(m: msgs.camera_rgbd_t) -> None:
     check(m.color_encoding != msgs.camera_rgbd_t.COLOR_RAW or m.color_size == 3 * m.width * m.height,
           "color_size does not match width x height")
     _unit_quaternion(m.orientation, "orientation")
+    _within_scene(m.position, "position")
 
 
 def _neural_bins(m: msgs.neural_bins_t) -> None:
@@ -301,6 +319,7 @@ def _detected_object(m: msgs.detected_object_t) -> None:
     check(m.track_id >= 0, "negative track_id")
     check(bool(m.type), "empty type")
     _unit_quaternion(m.orientation, "orientation")
+    _within_scene(m.position, "position")
     _within(m.score, 0.0, 1.0, "score")
 
 
@@ -322,8 +341,11 @@ def _servo_target(m: msgs.servo_target_t) -> None:
             raise InvalidMessage("orientation not a unit quaternion")
         if not m.max_angular_speed > 0:
             raise InvalidMessage("max_angular_speed not positive")
-    if m.translation_mode == _TARGET_POSE and not m.max_linear_speed > 0:
-        raise InvalidMessage("max_linear_speed not positive")
+    if m.translation_mode == _TARGET_POSE:
+        if not m.max_linear_speed > 0:
+            raise InvalidMessage("max_linear_speed not positive")
+        if not math.hypot(*m.position) <= MAX_REACH_M:
+            raise InvalidMessage("position out of reach")
     if not math.hypot(*m.linear_velocity) <= MAX_USER_SPEED_M_S:
         raise InvalidMessage("linear_velocity too large")
     if not math.hypot(*m.angular_velocity) <= MAX_ANGULAR_SPEED_RAD_S:
@@ -349,6 +371,8 @@ def _assist_status(m: msgs.assist_status_t) -> None:
 def _task(m: msgs.task_t) -> None:
     _enum(m.action, _ACTIONS, "action")
     check(m.lift_height >= 0, "negative lift_height")
+    if m.action in _DESTINED_ACTIONS:
+        _within_reach(m.destination, "destination")
 
 
 def _trial_event(m: msgs.trial_event_t) -> None:

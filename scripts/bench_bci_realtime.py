@@ -83,8 +83,9 @@ def main() -> None:
             commands = [[AIT, "run", "teleop", "--set", f"device={args.teleop}", "--set",
                          f"script_path={REPO / 'teleop' / 'reach_and_grasp.yaml'}"]]
         elif args.bins_from:
-            commands = [decoder, [str(native_binary("lcm-logplayer")), f"--lcm-url={url}", "--regexp=NEURAL_BINS",
-                                  str(args.bins_from)]]
+            player = [str(native_binary("lcm-logplayer")), f"--lcm-url={url}", "--regexp=NEURAL_BINS",
+                      str(args.bins_from)]
+            commands = [[*decoder, "--replay"], player]  # the log's bins carry the log's stamps
         else:
             commands = [decoder, [AIT, "run", "subject"]]
         processes = [start(command, url) for command in commands]

@@ -78,7 +78,7 @@ class camera_rgbd_t(object):
 
         self.position = [ 0.0 for dim0 in range(3) ]
         """
-        m, camera origin in the world frame
+        m, camera origin in the world frame; within 10 m of the arm's base (beyond: refused)
         LCM Type: double[3]
         """
 

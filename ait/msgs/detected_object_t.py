@@ -31,7 +31,7 @@ class detected_object_t(object):
 
         self.position = [ 0.0 for dim0 in range(3) ]
         """
-        m, world frame, object frame origin
+        m, world frame, object frame origin; within 10 m of the arm's base (beyond: refused)
         LCM Type: double[3]
         """
 

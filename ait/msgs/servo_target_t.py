@@ -62,7 +62,8 @@ class servo_target_t(object):
 
         self.position = [ 0.0 for dim0 in range(3) ]
         """
-        m, world frame, desired grasp-frame position
+        m, world frame, desired grasp-frame position; a pose (TARGET_POSE) lies within the arm's
+        reach, 1.5 m of its base (beyond: refused by validation)
         LCM Type: double[3]
         """
 

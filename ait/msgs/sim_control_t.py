@@ -67,7 +67,7 @@ class sim_control_t(object):
 
         self.position = [ 0.0 for dim0 in range(3) ]
         """
-        m, world frame (OP_SPAWN, OP_PLACE)
+        m, world frame (OP_SPAWN, OP_PLACE); within 10 m of the arm's base (beyond: refused)
         LCM Type: double[3]
         """
 

@@ -60,7 +60,7 @@ class task_t(object):
 
         self.destination = [ 0.0 for dim0 in range(3) ]
         """
-        m, world frame (ACTION_REACH, ACTION_TRANSPORT)
+        m, world frame (ACTION_REACH, ACTION_TRANSPORT); within the arm's reach, 1.5 m of its base
         LCM Type: double[3]
         """
 

@@ -30,6 +30,9 @@ def add_parser(subparsers) -> None:
     run.add_argument("--url", help="LCM URL (default: $LCM_DEFAULT_URL or the rig's udpm URL)")
     run.add_argument("--seed", type=int, help="seed of the service's random stream (default: the config's seed, "
                                               "else fresh entropy)")
+    run.add_argument("--replay", action="store_true",
+                     help="take messages stamped at any time, as a recorded log played by lcm-logplayer brings "
+                          "them (else one stamped more than 2 s from this machine's clock is refused)")
     run.set_defaults(func=_run)
 
     lockstep = subparsers.add_parser("lockstep", help="run services together on a virtual clock")
@@ -65,6 +68,7 @@ def rig_config(args, base: RigConfig | None = None) -> RigConfig:
 
 
 def _run(args) -> int:
+    from ait.runtime.host import UTIME_WINDOW_US
     from ait.runtime.realtime import run_realtime
 
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
@@ -75,7 +79,8 @@ def _run(args) -> int:
         params = build_params(service_cls.Params, data.get(service_cls.name), args.overrides, str(config_path),
                               service_cls.name)
         seed = args.seed if args.seed is not None else rig_seed(data, str(config_path))
-        return run_realtime(service_cls, params, url=args.url, seed=seed, loss=rig_loss(data, str(config_path)))
+        return run_realtime(service_cls, params, url=args.url, seed=seed, loss=rig_loss(data, str(config_path)),
+                            utime_window_us=None if args.replay else UTIME_WINDOW_US)
     except ConfigError as exc:  # a bad parameter or file, before or as the service starts: no restart mends it
         print(f"ait run: {exc}", file=sys.stderr)
         return EXIT_CONFIG

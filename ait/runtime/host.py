@@ -10,6 +10,11 @@ A message's hop through the host is on the path of every round trip between serv
 needs per channel (codec, validation, handler, timing; the type and codec of each output) is
 looked up once, when the host is made, not per message. Injected loss (:mod:`.loss`), when a rig
 config asks for it, drops payloads before they reach the host.
+
+A real-time host also refuses a message whose ``utime`` is further than ``utime_window_us`` from
+its own clock: a stale or replayed message on the bus, or a publisher whose clock is off (another
+machine without NTP); TASK, sent again with the utime it had, is exempt. In lockstep every service
+shares one virtual clock, and a replay's messages carry the log's, so there is no window.
 """
 
 import logging
@@ -29,6 +34,9 @@ from ait.validation import InvalidMessage, validator
 
 HEARTBEAT_CHANNEL = "HEARTBEAT"
 HEARTBEAT_PERIOD_US = 1_000_000
+# a real-time message's utime is its publisher's clock at publication; a vision frame may wait half a
+# second in its queue (QUEUE_SECONDS) behind a slow handler, clocks synchronised by NTP agree within ms
+UTIME_WINDOW_US = 2_000_000
 MIN_QUEUE = 30
 QUEUE_SECONDS = 0.5
 
@@ -72,7 +80,8 @@ class ServiceContext:
 
 class ServiceHost:
     def __init__(self, service_cls: type[Service], params, *, publish_bytes: Callable[[str, bytes], None],
-                 rng: np.random.Generator, pid: int, measure_wall_time: bool, loss: Loss | None = None):
+                 rng: np.random.Generator, pid: int, measure_wall_time: bool, loss: Loss | None = None,
+                 utime_window_us: int | None = None):
         service_cls.check_declarations()
         self.name = service_cls.name
         self.log = logging.getLogger(f"ait.{self.name}")
@@ -96,6 +105,7 @@ class ServiceHost:
             Timer(HEARTBEAT_CHANNEL, HEARTBEAT_PERIOD_US, lambda now, dt, lateness: self.heartbeat(now),
                   TaskStats(HEARTBEAT_CHANNEL, 1e6 / HEARTBEAT_PERIOD_US)),
         ]
+        self.utime_window_us = utime_window_us
         # a service that receives none of the lossy channels reports no injected drops
         self.loss = loss if loss and any(i.channel in loss.fractions for i in service_cls.inputs) else None
         self.subscriptions = [Subscription(i.channel, _queue_length(i),
@@ -196,6 +206,7 @@ class ServiceHost:
         decode, check, fingerprint = codec(msg_type).decode, validator(msg_type), msg_type._get_packed_fingerprint()
         timed, durations, key = self.measures_wall_time, self.handler_stats[channel].duration_s, ("handler", channel)
         perf_counter = time.perf_counter
+        window = self.utime_window_us if contract_channel(channel).fresh_utime else None
 
         def deliver(data: bytes, now: int) -> None:
             self.received += 1
@@ -207,6 +218,8 @@ class ServiceHost:
                 check(msg)
             except InvalidMessage as exc:
                 return self._reject(channel, exc.reason, now)
+            if window is not None and not -window <= msg.utime - now <= window:
+                return self._reject(channel, "utime far from the clock", now)
             started = perf_counter() if timed else 0.0
             try:  # _guarded, inline: one call less per message
                 handler(msg, now)

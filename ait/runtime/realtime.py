@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ait.runtime.host import ServiceHost, Timer
+from ait.runtime.host import UTIME_WINDOW_US, ServiceHost, Timer
 from ait.runtime.lockstep import service_rng
 from ait.runtime.loss import Loss, loss_rng
 from ait.runtime.scheduling import lower_priority, raise_priority
@@ -60,14 +60,17 @@ class _Due:
 
 
 def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
-                 seed: int | None = None, loss: Mapping[str, float] | None = None) -> int:
+                 seed: int | None = None, loss: Mapping[str, float] | None = None,
+                 utime_window_us: int | None = UTIME_WINDOW_US) -> int:
     """Runs the service until SIGINT or SIGTERM; returns the process exit code. With a ``seed``, the
     service draws the same stream as in a lockstep rig of that seed; ``loss``: the fraction of each
-    channel's messages to drop on arrival (:mod:`ait.runtime.loss`)."""
+    channel's messages to drop on arrival (:mod:`ait.runtime.loss`); ``utime_window_us``: how far from
+    the clock a message's utime may be (None: any, for a log played in)."""
     lc = open_lcm(url)
     rng = np.random.default_rng() if seed is None else service_rng(seed, service_cls.name)
     host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=rng, pid=os.getpid(), measure_wall_time=True,
-                       loss=Loss(loss, loss_rng(seed, service_cls.name)) if loss else None)
+                       loss=Loss(loss, loss_rng(seed, service_cls.name)) if loss else None,
+                       utime_window_us=utime_window_us)
     _tighten_timer_slack()
     # before the first subscription starts LCM's receive thread, which inherits the priority: a
     # loop's messages must not wait for a thread that every other process can run before

@@ -45,6 +45,11 @@ def _objects(*track_ids):
     return _with(msgs.objects_t, num_objects=len(objects), objects=objects)
 
 
+def _objects_at(*positions):
+    objects = [_with(msgs.detected_object_t, track_id=i, position=p) for i, p in enumerate(positions)]
+    return _with(msgs.objects_t, num_objects=len(objects), objects=objects)
+
+
 @pytest.mark.parametrize("msg_type", TYPES, ids=lambda t: t.__name__)
 def test_a_well_formed_message_passes(msg_type):
     validate(valid(msg_type))
@@ -113,7 +118,26 @@ BAD = [
     (_with(msgs.sim_control_t, op=msgs.sim_control_t.OP_REMOVE, name="x" * 5000), "name too long"),
     (_with(msgs.heartbeat_t, num_metrics=1, metric_names=["x_ms"], metric_values=[math.nan]),
      "non-finite metric_values"),
+    # positions: a pose for the arm within its reach (1.5 m of its base), what is seen or placed within
+    # the lab (10 m)
+    (_with(msgs.servo_target_t, translation_mode=2, max_linear_speed=0.1, position=(1.2, 0.0, 0.91)),
+     "position out of reach"),  # 1.506 m
+    (_with(msgs.task_t, action=msgs.task_t.ACTION_TRANSPORT, destination=(0.0, -1.6, 0.0)), "destination out of reach"),
+    (_with(msgs.task_t, action=msgs.task_t.ACTION_REACH, destination=(1e308, 1e308, 0.0)), "destination out of reach"),
+    (_with(msgs.detected_object_t, position=(6.0, 8.0, 0.1)), "position outside the scene"),  # 10.0005 m
+    (_objects_at((0.5, 0, 0), (0, 0, -11.0)), "position outside the scene"),
+    (_with(msgs.camera_rgbd_t, position=(0.0, 0.0, 1e6)), "position outside the scene"),
+    (_with(msgs.sim_control_t, op=msgs.sim_control_t.OP_SPAWN, name="a", type="b", position=(20.0, 0, 0)),
+     "position outside the scene"),
 ]
+
+
+def test_positions_within_reach_or_the_scene_pass_and_only_a_pose_s_position_counts():
+    validate(_with(msgs.servo_target_t, translation_mode=2, max_linear_speed=0.1, position=(1.2, 0.0, 0.9)))  # 1.5 m
+    validate(_with(msgs.servo_target_t, position=(9.0, 0.0, 0.0)))  # a velocity target: its position unused
+    validate(_with(msgs.task_t, action=msgs.task_t.ACTION_GRASP_LIFT, destination=(9.0, 0.0, 0.0)))
+    validate(_objects_at((6.0, 7.9, 0.1)))  # 9.92 m: far, but in the lab
+    validate(_with(msgs.sim_truth_t, num_objects=1, objects=[_with(msgs.sim_object_t, position=(0, 0, -500.0))]))
 
 
 @pytest.mark.parametrize("msg, reason", BAD, ids=[reason for _, reason in BAD])

@@ -42,6 +42,7 @@ from ait.validation import (  # the package's helpers, whose code the compiled v
     _Structure,
     _unit_quaternion,
     _within,
+    _within_reach,
     check,
     validate,
 )
@@ -163,6 +164,7 @@ def _servo_target(m: msgs.servo_target_t) -> None:
         check(m.max_angular_speed > 0, "max_angular_speed not positive")
     if m.translation_mode == pose:
         check(m.max_linear_speed > 0, "max_linear_speed not positive")
+        _within_reach(m.position, "position")
     _norm_at_most(m.linear_velocity, MAX_USER_SPEED_M_S, "linear_velocity")
     _norm_at_most(m.angular_velocity, MAX_ANGULAR_SPEED_RAD_S, "angular_velocity")
     _within(m.hand_velocity, -1.0, 1.0, "hand_velocity")
@@ -399,6 +401,10 @@ EDGES = [
     _with(msgs.servo_target_t, hand_mode=2, hand_preset=(-0.0,)),
     _with(msgs.servo_target_t, angular_velocity=(2 * math.pi, 0.0, 0.0), hand_velocity=1.0, squeeze=1.0),
     _with(msgs.servo_target_t, hand_mode=4),
+    _with(msgs.servo_target_t, translation_mode=2, max_linear_speed=0.1, position=(0.0, 0.9, 1.2)),  # 1.5 m
+    _with(msgs.servo_target_t, translation_mode=2, max_linear_speed=0.1, position=(0.0, 0.9, 1.2 + 1e-9)),
+    _with(msgs.servo_target_t, translation_mode=2, max_linear_speed=0.1, position=(1e308, 1e308, 0.0)),
+    _with(msgs.servo_target_t, position=(5.0, 0.0, 0.0)),  # not a pose: the position is not used
     _with(msgs.neural_bins_t, num_channels=2, bin_width_us=1, counts_size=4, counts=b"\xff\x7f\x00\x80"),
     _with(msgs.neural_bins_t, num_channels=2, bin_width_us=1, counts_size=4, counts=b"\xff\x7f\xff\x7f"),
     _with(msgs.neural_bins_t, num_channels=1, bin_width_us=1, counts_size=2, counts=bytearray(b"\x00\xff")),

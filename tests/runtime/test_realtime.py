@@ -1,10 +1,14 @@
 """Services in separate processes on a real udpm bus (ttl=0)."""
 
+import time
+
+import lcm
 import pytest
 
 from ait import msgs
 from ait.config_error import EXIT_CONFIG
 from tests.fixtures.bus import Heartbeats, metric, private_url, start_service, stop
+from tests.fixtures.services import user_command
 
 pytestmark = pytest.mark.network
 
@@ -133,3 +137,28 @@ def test_a_handler_slower_than_its_messages_still_lets_the_tasks_and_the_heartbe
     assert beats >= 5, f"{beats} heartbeats in {last.uptime_s - first.uptime_s:.1f} s"
     assert ticks_hz > 15, f"the 20 Hz task ran at {ticks_hz:.1f} Hz"
     assert last.tasks[0].lateness_max_s < 0.1
+
+
+def test_a_real_time_service_refuses_commands_stamped_far_from_its_clock():
+    """A stale or replayed message on the bus, or one from a machine whose clock is off, is counted
+    and refused; the ponger answers only the fresh ones."""
+    url = private_url()
+    heartbeats = Heartbeats(url)
+    ponger = start_service(PONGER, url)
+    lc, answers = lcm.LCM(url), []
+    lc.subscribe("SERVO_TARGET", lambda channel, data: answers.append(msgs.servo_target_t.decode(data).cause_utime))
+    try:
+        assert heartbeats.wait_for(lambda hb: "ponger" in hb, timeout_s=15)
+        sent = []
+        for offset_s in (0.0, -5.0, 0.0, 5.0, -3600.0):
+            sent.append(time.time_ns() // 1000 + round(offset_s * 1e6))
+            lc.publish("USER_COMMAND", user_command(sent[-1]).encode())
+            lc.handle_timeout(50)
+        refused = lambda hb: {(r.channel, r.reason): r.count for r in hb["ponger"].rejects}  # noqa: E731
+        assert heartbeats.wait_for(lambda hb: refused(hb).get(("USER_COMMAND", "utime far from the clock")) == 3,
+                                   timeout_s=5), refused(heartbeats.latest)
+        while lc.handle_timeout(100) > 0:
+            pass
+    finally:
+        assert stop(ponger) == 0
+    assert answers == [sent[0], sent[2]]

@@ -88,8 +88,8 @@ class Listener:
                 self._lc.handle()
 
 
-def started_decoder(url: str, decoder_path: Path) -> subprocess.Popen:
-    process = start_service("decoder", url, "--set", f"decoder_path={decoder_path}")
+def started_decoder(url: str, decoder_path: Path, *args: str) -> subprocess.Popen:
+    process = start_service("decoder", url, "--set", f"decoder_path={decoder_path}", *args)
     running = Heartbeats(url).wait_for(lambda beats: "decoder" in beats, timeout_s=20)
     if not running:
         stop(process)
@@ -132,7 +132,7 @@ def test_bins_logged_by_lcm_logger_and_played_by_lcm_logplayer_give_the_live_com
     (log,) = logs.glob("*.lcmlog")
     assert [e.data for e in lcm.EventLog(str(log), "r") if e.channel == "USER_COMMAND"] == live.received
 
-    decoder = started_decoder(replay_url, decoder_path)
+    decoder = started_decoder(replay_url, decoder_path, "--replay")  # the log's bins carry the log's stamps
     replayed = Listener(replay_url, "USER_COMMAND")
     try:
         player = subprocess.Popen([str(native_binary("lcm-logplayer")), f"--lcm-url={replay_url}",
