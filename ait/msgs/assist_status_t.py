@@ -10,11 +10,11 @@ import struct
 class assist_status_t(object):
     """ ASSIST_STATUS, once per USER_COMMAND, from assist: what the assistance believes and does. """
 
-    __slots__ = ["utime", "cause_utime", "mode", "num_goals", "goal_track_id", "goal_probability", "chosen_track_id", "chosen_grasp", "in_envelope", "progress", "confidence", "alpha", "breakaway", "hand_assist"]
+    __slots__ = ["utime", "publisher", "publisher_id", "cause_utime", "mode", "num_goals", "goal_track_id", "goal_probability", "chosen_track_id", "chosen_grasp", "in_envelope", "progress", "confidence", "alpha", "breakaway", "hand_assist"]
 
-    __typenames__ = ["int64_t", "int64_t", "int8_t", "int16_t", "int32_t", "double", "int32_t", "string", "boolean", "double", "double", "double", "boolean", "int8_t"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "int8_t", "int16_t", "int32_t", "double", "int32_t", "string", "boolean", "double", "double", "double", "boolean", "int8_t"]
 
-    __dimensions__ = [None, None, None, None, ["num_goals"], ["num_goals"], None, None, None, None, None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, ["num_goals"], ["num_goals"], None, None, None, None, None, None, None, None]
 
     MODE_DC = 0
     """ direct control: user velocities go to the servo """
@@ -35,6 +35,19 @@ class assist_status_t(object):
         self.utime = 0
         """
         us, runtime clock, time of publication
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -120,7 +133,12 @@ class assist_status_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqbh", self.utime, self.cause_utime, self.mode, self.num_goals))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqbh", self.publisher_id, self.cause_utime, self.mode, self.num_goals))
         buf.write(struct.pack('>%di' % self.num_goals, *self.goal_track_id[:self.num_goals]))
         buf.write(struct.pack('>%dd' % self.num_goals, *self.goal_probability[:self.num_goals]))
         buf.write(struct.pack(">i", self.chosen_track_id))
@@ -143,7 +161,10 @@ class assist_status_t(object):
     @staticmethod
     def _decode_one(buf):
         self = assist_status_t()
-        self.utime, self.cause_utime, self.mode, self.num_goals = struct.unpack(">qqbh", buf.read(19))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.cause_utime, self.mode, self.num_goals = struct.unpack(">qqbh", buf.read(19))
         self.goal_track_id = struct.unpack('>%di' % self.num_goals, buf.read(self.num_goals * 4))
         self.goal_probability = struct.unpack('>%dd' % self.num_goals, buf.read(self.num_goals * 8))
         self.chosen_track_id = struct.unpack(">i", buf.read(4))[0]
@@ -158,7 +179,7 @@ class assist_status_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if assist_status_t in parents: return 0
-        tmphash = (0x7348a5967cfb1389) & 0xffffffffffffffff
+        tmphash = (0x2c8fbc8dc0163260) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -16,11 +16,11 @@ class camera_rgbd_t(object):
     them): depth losslessly, colour raw or as JPEG or PNG.
     """
 
-    __slots__ = ["utime", "width", "height", "fx", "fy", "cx", "cy", "position", "orientation", "depth_scale", "depth_encoding", "depth_size", "depth", "color_encoding", "color_size", "color"]
+    __slots__ = ["utime", "publisher", "publisher_id", "width", "height", "fx", "fy", "cx", "cy", "position", "orientation", "depth_scale", "depth_encoding", "depth_size", "depth", "color_encoding", "color_size", "color"]
 
-    __typenames__ = ["int64_t", "int16_t", "int16_t", "double", "double", "double", "double", "double", "double", "double", "int8_t", "int32_t", "byte", "int8_t", "int32_t", "byte"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int16_t", "int16_t", "double", "double", "double", "double", "double", "double", "double", "int8_t", "int32_t", "byte", "int8_t", "int32_t", "byte"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, [3], [4], None, None, None, ["depth_size"], None, None, ["color_size"]]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None, [3], [4], None, None, None, ["depth_size"], None, None, ["color_size"]]
 
     DEPTH_RAW = 0
     """ depth[] holds the uint16 little-endian units as they are """
@@ -37,6 +37,19 @@ class camera_rgbd_t(object):
         self.utime = 0
         """
         us, runtime clock, exposure time
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -138,7 +151,12 @@ class camera_rgbd_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qhhdddd", self.utime, self.width, self.height, self.fx, self.fy, self.cx, self.cy))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qhhdddd", self.publisher_id, self.width, self.height, self.fx, self.fy, self.cx, self.cy))
         buf.write(struct.pack('>3d', *self.position[:3]))
         buf.write(struct.pack('>4d', *self.orientation[:4]))
         buf.write(struct.pack(">dbi", self.depth_scale, self.depth_encoding, self.depth_size))
@@ -159,7 +177,10 @@ class camera_rgbd_t(object):
     @staticmethod
     def _decode_one(buf):
         self = camera_rgbd_t()
-        self.utime, self.width, self.height, self.fx, self.fy, self.cx, self.cy = struct.unpack(">qhhdddd", buf.read(44))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.width, self.height, self.fx, self.fy, self.cx, self.cy = struct.unpack(">qhhdddd", buf.read(44))
         self.position = struct.unpack('>3d', buf.read(24))
         self.orientation = struct.unpack('>4d', buf.read(32))
         self.depth_scale, self.depth_encoding, self.depth_size = struct.unpack(">dbi", buf.read(13))
@@ -171,7 +192,7 @@ class camera_rgbd_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if camera_rgbd_t in parents: return 0
-        tmphash = (0x1f53c80d8bc624d7) & 0xffffffffffffffff
+        tmphash = (0x77b56c05b09b3072) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

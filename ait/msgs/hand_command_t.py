@@ -13,11 +13,11 @@ class hand_command_t(object):
     Motor order: F1, F2, F3 (flexion of each finger's inner link) and spread.
     """
 
-    __slots__ = ["utime", "cause_utime", "mode", "value", "max_effort"]
+    __slots__ = ["utime", "publisher", "publisher_id", "cause_utime", "mode", "value", "max_effort"]
 
-    __typenames__ = ["int64_t", "int64_t", "int8_t", "double", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "int8_t", "double", "double"]
 
-    __dimensions__ = [None, None, [4], [4], [4]]
+    __dimensions__ = [None, None, None, None, [4], [4], [4]]
 
     MODE_IDLE = 0
     """ motor holds where it is (the hand is not backdrivable) """
@@ -30,6 +30,19 @@ class hand_command_t(object):
         self.utime = 0
         """
         us, runtime clock, time of publication
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -65,7 +78,12 @@ class hand_command_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qq", self.utime, self.cause_utime))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qq", self.publisher_id, self.cause_utime))
         buf.write(struct.pack('>4b', *self.mode[:4]))
         buf.write(struct.pack('>4d', *self.value[:4]))
         buf.write(struct.pack('>4d', *self.max_effort[:4]))
@@ -83,7 +101,10 @@ class hand_command_t(object):
     @staticmethod
     def _decode_one(buf):
         self = hand_command_t()
-        self.utime, self.cause_utime = struct.unpack(">qq", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.cause_utime = struct.unpack(">qq", buf.read(16))
         self.mode = struct.unpack('>4b', buf.read(4))
         self.value = struct.unpack('>4d', buf.read(32))
         self.max_effort = struct.unpack('>4d', buf.read(32))
@@ -92,7 +113,7 @@ class hand_command_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if hand_command_t in parents: return 0
-        tmphash = (0x4293195fca85dd36) & 0xffffffffffffffff
+        tmphash = (0x24ab13ef99772476) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

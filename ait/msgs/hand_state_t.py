@@ -13,16 +13,29 @@ class hand_state_t(object):
     Finger order F1, F2, F3 (F3 is the fixed thumb); pad order palm, F1, F2, F3.
     """
 
-    __slots__ = ["utime", "spread", "inner", "outer", "breakaway", "pad_force"]
+    __slots__ = ["utime", "publisher", "publisher_id", "spread", "inner", "outer", "breakaway", "pad_force"]
 
-    __typenames__ = ["int64_t", "double", "double", "double", "boolean", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "double", "double", "double", "boolean", "double"]
 
-    __dimensions__ = [None, None, [3], [3], [3], [4]]
+    __dimensions__ = [None, None, None, None, [3], [3], [3], [4]]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock, time of the measurement
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -64,7 +77,12 @@ class hand_state_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qd", self.utime, self.spread))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qd", self.publisher_id, self.spread))
         buf.write(struct.pack('>3d', *self.inner[:3]))
         buf.write(struct.pack('>3d', *self.outer[:3]))
         buf.write(struct.pack('>3b', *self.breakaway[:3]))
@@ -83,7 +101,10 @@ class hand_state_t(object):
     @staticmethod
     def _decode_one(buf):
         self = hand_state_t()
-        self.utime, self.spread = struct.unpack(">qd", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.spread = struct.unpack(">qd", buf.read(16))
         self.inner = struct.unpack('>3d', buf.read(24))
         self.outer = struct.unpack('>3d', buf.read(24))
         self.breakaway = [bool(x) for x in struct.unpack('>3b', buf.read(3))]
@@ -93,7 +114,7 @@ class hand_state_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if hand_state_t in parents: return 0
-        tmphash = (0xc6956afcaff7945a) & 0xffffffffffffffff
+        tmphash = (0x5a1ba26ef8da2cb3) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

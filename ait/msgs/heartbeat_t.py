@@ -12,11 +12,11 @@ import ait.msgs
 class heartbeat_t(object):
     """ HEARTBEAT, 1 Hz, from every service: is it alive, does it keep its rates, what does it drop. """
 
-    __slots__ = ["utime", "name", "pid", "state", "detail", "uptime_s", "num_tasks", "tasks", "messages_received", "messages_published", "handler_errors", "num_rejects", "rejects", "num_metrics", "metric_names", "metric_values"]
+    __slots__ = ["utime", "publisher", "publisher_id", "name", "pid", "state", "detail", "uptime_s", "num_tasks", "tasks", "messages_received", "messages_published", "handler_errors", "num_rejects", "rejects", "num_metrics", "metric_names", "metric_values"]
 
-    __typenames__ = ["int64_t", "string", "int32_t", "int8_t", "string", "double", "int16_t", "ait.msgs.task_stats_t", "int64_t", "int64_t", "int64_t", "int16_t", "ait.msgs.reject_count_t", "int16_t", "string", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "string", "int32_t", "int8_t", "string", "double", "int16_t", "ait.msgs.task_stats_t", "int64_t", "int64_t", "int64_t", "int16_t", "ait.msgs.reject_count_t", "int16_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, ["num_tasks"], None, None, None, None, ["num_rejects"], None, ["num_metrics"], ["num_metrics"]]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None, ["num_tasks"], None, None, None, None, ["num_rejects"], None, ["num_metrics"], ["num_metrics"]]
 
     STATE_STARTING = 0
     STATE_RUNNING = 1
@@ -28,6 +28,19 @@ class heartbeat_t(object):
         self.utime = 0
         """
         us, runtime clock
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -111,6 +124,11 @@ class heartbeat_t(object):
 
     def _encode_one(self, buf):
         buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">q", self.publisher_id))
         __name_encoded = self.name.encode('utf-8')
         buf.write(struct.pack('>I', len(__name_encoded)+1))
         buf.write(__name_encoded)
@@ -150,6 +168,9 @@ class heartbeat_t(object):
     def _decode_one(buf):
         self = heartbeat_t()
         self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id = struct.unpack(">q", buf.read(8))[0]
         __name_len = struct.unpack('>I', buf.read(4))[0]
         self.name = buf.read(__name_len)[:-1].decode('utf-8', 'replace')
         self.pid, self.state = struct.unpack(">ib", buf.read(5))
@@ -175,7 +196,7 @@ class heartbeat_t(object):
     def _get_hash_recursive(parents):
         if heartbeat_t in parents: return 0
         newparents = parents + [heartbeat_t]
-        tmphash = (0xe4b7465b1bec7073+ ait.msgs.task_stats_t._get_hash_recursive(newparents)+ ait.msgs.reject_count_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
+        tmphash = (0xd9b71728d1384067+ ait.msgs.task_stats_t._get_hash_recursive(newparents)+ ait.msgs.reject_count_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -13,16 +13,29 @@ class neural_bins_t(object):
     crossings per recording channel, from the simulated subject or a recorded session.
     """
 
-    __slots__ = ["utime", "bin_index", "bin_start_utime", "bin_width_us", "num_channels", "counts_size", "counts"]
+    __slots__ = ["utime", "publisher", "publisher_id", "bin_index", "bin_start_utime", "bin_width_us", "num_channels", "counts_size", "counts"]
 
-    __typenames__ = ["int64_t", "int64_t", "int64_t", "int32_t", "int16_t", "int32_t", "byte"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "int64_t", "int32_t", "int16_t", "int32_t", "byte"]
 
-    __dimensions__ = [None, None, None, None, None, None, ["counts_size"]]
+    __dimensions__ = [None, None, None, None, None, None, None, None, ["counts_size"]]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock, end of the bin (when the counts are known)
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -70,7 +83,12 @@ class neural_bins_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqqihi", self.utime, self.bin_index, self.bin_start_utime, self.bin_width_us, self.num_channels, self.counts_size))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqqihi", self.publisher_id, self.bin_index, self.bin_start_utime, self.bin_width_us, self.num_channels, self.counts_size))
         buf.write(bytearray(self.counts[:self.counts_size]))
 
     @staticmethod
@@ -86,14 +104,17 @@ class neural_bins_t(object):
     @staticmethod
     def _decode_one(buf):
         self = neural_bins_t()
-        self.utime, self.bin_index, self.bin_start_utime, self.bin_width_us, self.num_channels, self.counts_size = struct.unpack(">qqqihi", buf.read(34))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.bin_index, self.bin_start_utime, self.bin_width_us, self.num_channels, self.counts_size = struct.unpack(">qqqihi", buf.read(34))
         self.counts = buf.read(self.counts_size)
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if neural_bins_t in parents: return 0
-        tmphash = (0x3de7a5463f729126) & 0xffffffffffffffff
+        tmphash = (0x383ae73aa42a0e95) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -12,16 +12,29 @@ import ait.msgs
 class objects_t(object):
     """ OBJECTS, >= 5 Hz, from perception: the tracked objects on the table. """
 
-    __slots__ = ["utime", "frame_utime", "stale", "num_objects", "objects"]
+    __slots__ = ["utime", "publisher", "publisher_id", "frame_utime", "stale", "num_objects", "objects"]
 
-    __typenames__ = ["int64_t", "int64_t", "boolean", "int16_t", "ait.msgs.detected_object_t"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "boolean", "int16_t", "ait.msgs.detected_object_t"]
 
-    __dimensions__ = [None, None, None, None, ["num_objects"]]
+    __dimensions__ = [None, None, None, None, None, None, ["num_objects"]]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock, time of publication
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -49,7 +62,12 @@ class objects_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqbh", self.utime, self.frame_utime, self.stale, self.num_objects))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqbh", self.publisher_id, self.frame_utime, self.stale, self.num_objects))
         for i0 in range(self.num_objects):
             assert self.objects[i0]._get_packed_fingerprint() == ait.msgs.detected_object_t._get_packed_fingerprint()
             self.objects[i0]._encode_one(buf)
@@ -67,7 +85,10 @@ class objects_t(object):
     @staticmethod
     def _decode_one(buf):
         self = objects_t()
-        self.utime, self.frame_utime = struct.unpack(">qq", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.frame_utime = struct.unpack(">qq", buf.read(16))
         self.stale = bool(struct.unpack('b', buf.read(1))[0])
         self.num_objects = struct.unpack(">h", buf.read(2))[0]
         self.objects = []
@@ -79,7 +100,7 @@ class objects_t(object):
     def _get_hash_recursive(parents):
         if objects_t in parents: return 0
         newparents = parents + [objects_t]
-        tmphash = (0x41a4c74acede7604+ ait.msgs.detected_object_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
+        tmphash = (0x8e2329a2cf632f0d+ ait.msgs.detected_object_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -13,11 +13,11 @@ class operator_command_t(object):
     operator may decide.
     """
 
-    __slots__ = ["utime", "op", "operator_name"]
+    __slots__ = ["utime", "publisher", "publisher_id", "op", "operator_name"]
 
-    __typenames__ = ["int64_t", "int8_t", "string"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int8_t", "string"]
 
-    __dimensions__ = [None, None, None]
+    __dimensions__ = [None, None, None, None, None]
 
     OP_RESET_FAULT = 0
     """
@@ -29,6 +29,19 @@ class operator_command_t(object):
         self.utime = 0
         """
         us, the operator's clock
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -52,7 +65,12 @@ class operator_command_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qb", self.utime, self.op))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qb", self.publisher_id, self.op))
         __operator_name_encoded = self.operator_name.encode('utf-8')
         buf.write(struct.pack('>I', len(__operator_name_encoded)+1))
         buf.write(__operator_name_encoded)
@@ -71,7 +89,10 @@ class operator_command_t(object):
     @staticmethod
     def _decode_one(buf):
         self = operator_command_t()
-        self.utime, self.op = struct.unpack(">qb", buf.read(9))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.op = struct.unpack(">qb", buf.read(9))
         __operator_name_len = struct.unpack('>I', buf.read(4))[0]
         self.operator_name = buf.read(__operator_name_len)[:-1].decode('utf-8', 'replace')
         return self
@@ -79,7 +100,7 @@ class operator_command_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if operator_command_t in parents: return 0
-        tmphash = (0x3023375077ab0e50) & 0xffffffffffffffff
+        tmphash = (0x4d90eca1ef67ac75) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

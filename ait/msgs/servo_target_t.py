@@ -14,11 +14,11 @@ class servo_target_t(object):
     commanded separately, each as hold, velocity or pose. End-effector frame = the hand's grasp frame.
     """
 
-    __slots__ = ["utime", "cause_utime", "translation_mode", "rotation_mode", "position", "orientation", "linear_velocity", "angular_velocity", "max_linear_speed", "max_angular_speed", "hand_mode", "hand_velocity", "hand_preset", "squeeze", "hand_finger_still", "compliance_profile"]
+    __slots__ = ["utime", "publisher", "publisher_id", "cause_utime", "translation_mode", "rotation_mode", "position", "orientation", "linear_velocity", "angular_velocity", "max_linear_speed", "max_angular_speed", "hand_mode", "hand_velocity", "hand_preset", "squeeze", "hand_finger_still", "compliance_profile"]
 
-    __typenames__ = ["int64_t", "int64_t", "int8_t", "int8_t", "double", "double", "double", "double", "double", "double", "int8_t", "double", "double", "double", "boolean", "string"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "int8_t", "int8_t", "double", "double", "double", "double", "double", "double", "int8_t", "double", "double", "double", "boolean", "string"]
 
-    __dimensions__ = [None, None, None, None, [3], [4], [3], [3], None, None, None, None, [4], None, [3], None]
+    __dimensions__ = [None, None, None, None, None, None, [3], [4], [3], [3], None, None, None, None, [4], None, [3], None]
 
     TARGET_HOLD = 0
     """ stop and hold the current value """
@@ -39,6 +39,19 @@ class servo_target_t(object):
         self.utime = 0
         """
         us, runtime clock, time of publication
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -142,7 +155,12 @@ class servo_target_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqbb", self.utime, self.cause_utime, self.translation_mode, self.rotation_mode))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqbb", self.publisher_id, self.cause_utime, self.translation_mode, self.rotation_mode))
         buf.write(struct.pack('>3d', *self.position[:3]))
         buf.write(struct.pack('>4d', *self.orientation[:4]))
         buf.write(struct.pack('>3d', *self.linear_velocity[:3]))
@@ -169,7 +187,10 @@ class servo_target_t(object):
     @staticmethod
     def _decode_one(buf):
         self = servo_target_t()
-        self.utime, self.cause_utime, self.translation_mode, self.rotation_mode = struct.unpack(">qqbb", buf.read(18))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.cause_utime, self.translation_mode, self.rotation_mode = struct.unpack(">qqbb", buf.read(18))
         self.position = struct.unpack('>3d', buf.read(24))
         self.orientation = struct.unpack('>4d', buf.read(32))
         self.linear_velocity = struct.unpack('>3d', buf.read(24))
@@ -185,7 +206,7 @@ class servo_target_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if servo_target_t in parents: return 0
-        tmphash = (0x4d4cd7f2b357a976) & 0xffffffffffffffff
+        tmphash = (0x768ffcb463008071) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -13,11 +13,11 @@ class sim_control_t(object):
     SIM_EVENT with the same request_id; a refused request leaves the scene as it was.
     """
 
-    __slots__ = ["utime", "request_id", "op", "scene", "name", "type", "position", "orientation"]
+    __slots__ = ["utime", "publisher", "publisher_id", "request_id", "op", "scene", "name", "type", "position", "orientation"]
 
-    __typenames__ = ["int64_t", "int64_t", "int8_t", "string", "string", "string", "double", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "int8_t", "string", "string", "string", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, None, None, [3], [4]]
+    __dimensions__ = [None, None, None, None, None, None, None, None, [3], [4]]
 
     OP_RESET = 0
     """ load `scene` from the model library ("" = the default scene), arm to home """
@@ -32,6 +32,19 @@ class sim_control_t(object):
         self.utime = 0
         """
         us, runtime clock, time of publication
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -85,7 +98,12 @@ class sim_control_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqb", self.utime, self.request_id, self.op))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqb", self.publisher_id, self.request_id, self.op))
         __scene_encoded = self.scene.encode('utf-8')
         buf.write(struct.pack('>I', len(__scene_encoded)+1))
         buf.write(__scene_encoded)
@@ -114,7 +132,10 @@ class sim_control_t(object):
     @staticmethod
     def _decode_one(buf):
         self = sim_control_t()
-        self.utime, self.request_id, self.op = struct.unpack(">qqb", buf.read(17))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.request_id, self.op = struct.unpack(">qqb", buf.read(17))
         __scene_len = struct.unpack('>I', buf.read(4))[0]
         self.scene = buf.read(__scene_len)[:-1].decode('utf-8', 'replace')
         __name_len = struct.unpack('>I', buf.read(4))[0]
@@ -128,7 +149,7 @@ class sim_control_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if sim_control_t in parents: return 0
-        tmphash = (0x279039b3b428af6e) & 0xffffffffffffffff
+        tmphash = (0x983ae47a836ac1d) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -10,16 +10,29 @@ import struct
 class sim_event_t(object):
     """ SIM_EVENT, on demand, from the emulator: the answer to a SIM_CONTROL request. """
 
-    __slots__ = ["utime", "request_id", "accepted", "reason"]
+    __slots__ = ["utime", "publisher", "publisher_id", "request_id", "accepted", "reason"]
 
-    __typenames__ = ["int64_t", "int64_t", "boolean", "string"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "boolean", "string"]
 
-    __dimensions__ = [None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -49,7 +62,12 @@ class sim_event_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqb", self.utime, self.request_id, self.accepted))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqb", self.publisher_id, self.request_id, self.accepted))
         __reason_encoded = self.reason.encode('utf-8')
         buf.write(struct.pack('>I', len(__reason_encoded)+1))
         buf.write(__reason_encoded)
@@ -68,7 +86,10 @@ class sim_event_t(object):
     @staticmethod
     def _decode_one(buf):
         self = sim_event_t()
-        self.utime, self.request_id = struct.unpack(">qq", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.request_id = struct.unpack(">qq", buf.read(16))
         self.accepted = bool(struct.unpack('b', buf.read(1))[0])
         __reason_len = struct.unpack('>I', buf.read(4))[0]
         self.reason = buf.read(__reason_len)[:-1].decode('utf-8', 'replace')
@@ -77,7 +98,7 @@ class sim_event_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if sim_event_t in parents: return 0
-        tmphash = (0x46e64ec45ba8252) & 0xffffffffffffffff
+        tmphash = (0x40e838992c0b9d94) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

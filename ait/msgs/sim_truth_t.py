@@ -15,16 +15,29 @@ class sim_truth_t(object):
     perception never subscribe to it (the camera, the simulated subject and the experimenter do).
     """
 
-    __slots__ = ["utime", "num_objects", "objects"]
+    __slots__ = ["utime", "publisher", "publisher_id", "num_objects", "objects"]
 
-    __typenames__ = ["int64_t", "int16_t", "ait.msgs.sim_object_t"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int16_t", "ait.msgs.sim_object_t"]
 
-    __dimensions__ = [None, None, ["num_objects"]]
+    __dimensions__ = [None, None, None, None, ["num_objects"]]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock, simulation time of the snapshot
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -40,7 +53,12 @@ class sim_truth_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qh", self.utime, self.num_objects))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qh", self.publisher_id, self.num_objects))
         for i0 in range(self.num_objects):
             assert self.objects[i0]._get_packed_fingerprint() == ait.msgs.sim_object_t._get_packed_fingerprint()
             self.objects[i0]._encode_one(buf)
@@ -58,7 +76,10 @@ class sim_truth_t(object):
     @staticmethod
     def _decode_one(buf):
         self = sim_truth_t()
-        self.utime, self.num_objects = struct.unpack(">qh", buf.read(10))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.num_objects = struct.unpack(">qh", buf.read(10))
         self.objects = []
         for i0 in range(self.num_objects):
             self.objects.append(ait.msgs.sim_object_t._decode_one(buf))
@@ -68,7 +89,7 @@ class sim_truth_t(object):
     def _get_hash_recursive(parents):
         if sim_truth_t in parents: return 0
         newparents = parents + [sim_truth_t]
-        tmphash = (0xd4509ccf2420f968+ ait.msgs.sim_object_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
+        tmphash = (0x9e080a997623ddee+ ait.msgs.sim_object_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -14,11 +14,11 @@ class task_t(object):
     starts late; a receiver acts on each instruction once.
     """
 
-    __slots__ = ["utime", "trial_id", "action", "object", "destination", "lift_height"]
+    __slots__ = ["utime", "publisher", "publisher_id", "trial_id", "action", "object", "destination", "lift_height"]
 
-    __typenames__ = ["int64_t", "int64_t", "int8_t", "string", "double", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "int8_t", "string", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, [3], None]
+    __dimensions__ = [None, None, None, None, None, None, [3], None]
 
     ACTION_REST = 0
     """ do nothing: no intended movement """
@@ -37,6 +37,19 @@ class task_t(object):
         self.utime = 0
         """
         us, runtime clock, time of the instruction
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -78,7 +91,12 @@ class task_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqb", self.utime, self.trial_id, self.action))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqb", self.publisher_id, self.trial_id, self.action))
         __object_encoded = self.object.encode('utf-8')
         buf.write(struct.pack('>I', len(__object_encoded)+1))
         buf.write(__object_encoded)
@@ -99,7 +117,10 @@ class task_t(object):
     @staticmethod
     def _decode_one(buf):
         self = task_t()
-        self.utime, self.trial_id, self.action = struct.unpack(">qqb", buf.read(17))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.trial_id, self.action = struct.unpack(">qqb", buf.read(17))
         __object_len = struct.unpack('>I', buf.read(4))[0]
         self.object = buf.read(__object_len)[:-1].decode('utf-8', 'replace')
         self.destination = struct.unpack('>3d', buf.read(24))
@@ -109,7 +130,7 @@ class task_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if task_t in parents: return 0
-        tmphash = (0x84cd34b46250a25d) & 0xffffffffffffffff
+        tmphash = (0x8e0b9ebaed26a2d7) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

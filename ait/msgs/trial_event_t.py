@@ -10,11 +10,11 @@ import struct
 class trial_event_t(object):
     """ TRIAL_EVENT, on demand, from the experimenter: what happened in a trial, for logs and scoring. """
 
-    __slots__ = ["utime", "trial_id", "protocol", "mode", "event", "object", "elapsed_s", "detail"]
+    __slots__ = ["utime", "publisher", "publisher_id", "trial_id", "protocol", "mode", "event", "object", "elapsed_s", "detail"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "int8_t", "string", "double", "string"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "string", "string", "int8_t", "string", "double", "string"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None, None]
 
     EVENT_START = 0
     EVENT_GRASP = 1
@@ -43,6 +43,19 @@ class trial_event_t(object):
         self.utime = 0
         """
         us, runtime clock
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -92,7 +105,12 @@ class trial_event_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qq", self.utime, self.trial_id))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qq", self.publisher_id, self.trial_id))
         __protocol_encoded = self.protocol.encode('utf-8')
         buf.write(struct.pack('>I', len(__protocol_encoded)+1))
         buf.write(__protocol_encoded)
@@ -125,7 +143,10 @@ class trial_event_t(object):
     @staticmethod
     def _decode_one(buf):
         self = trial_event_t()
-        self.utime, self.trial_id = struct.unpack(">qq", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.trial_id = struct.unpack(">qq", buf.read(16))
         __protocol_len = struct.unpack('>I', buf.read(4))[0]
         self.protocol = buf.read(__protocol_len)[:-1].decode('utf-8', 'replace')
         __mode_len = struct.unpack('>I', buf.read(4))[0]
@@ -141,7 +162,7 @@ class trial_event_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if trial_event_t in parents: return 0
-        tmphash = (0xf3d0d65680aa1372) & 0xffffffffffffffff
+        tmphash = (0xf104ae12a56596ee) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

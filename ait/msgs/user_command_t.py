@@ -14,16 +14,29 @@ class user_command_t(object):
     wrist orientation is held by the computer.
     """
 
-    __slots__ = ["utime", "velocity", "grasp_velocity", "source"]
+    __slots__ = ["utime", "publisher", "publisher_id", "velocity", "grasp_velocity", "source"]
 
-    __typenames__ = ["int64_t", "double", "double", "string"]
+    __typenames__ = ["int64_t", "string", "int64_t", "double", "double", "string"]
 
-    __dimensions__ = [None, [3], None, None]
+    __dimensions__ = [None, None, None, [3], None, None]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock, time of the input (bin end, key press): the chain's cause
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -54,6 +67,11 @@ class user_command_t(object):
 
     def _encode_one(self, buf):
         buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">q", self.publisher_id))
         buf.write(struct.pack('>3d', *self.velocity[:3]))
         buf.write(struct.pack(">d", self.grasp_velocity))
         __source_encoded = self.source.encode('utf-8')
@@ -75,6 +93,9 @@ class user_command_t(object):
     def _decode_one(buf):
         self = user_command_t()
         self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id = struct.unpack(">q", buf.read(8))[0]
         self.velocity = struct.unpack('>3d', buf.read(24))
         self.grasp_velocity = struct.unpack(">d", buf.read(8))[0]
         __source_len = struct.unpack('>I', buf.read(4))[0]
@@ -84,7 +105,7 @@ class user_command_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if user_command_t in parents: return 0
-        tmphash = (0xd223e1556b90ad2c) & 0xffffffffffffffff
+        tmphash = (0x6b012f49b516a0c7) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -15,16 +15,29 @@ class wam_command_t(object):
     (50 ms) faults the arm.
     """
 
-    __slots__ = ["utime", "cause_utime", "state_utime", "torque", "reset_fault"]
+    __slots__ = ["utime", "publisher", "publisher_id", "cause_utime", "state_utime", "torque", "reset_fault"]
 
-    __typenames__ = ["int64_t", "int64_t", "int64_t", "double", "boolean"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "int64_t", "double", "boolean"]
 
-    __dimensions__ = [None, None, None, [7], None]
+    __dimensions__ = [None, None, None, None, None, [7], None]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock, time of publication
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -61,7 +74,12 @@ class wam_command_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqq", self.utime, self.cause_utime, self.state_utime))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qqq", self.publisher_id, self.cause_utime, self.state_utime))
         buf.write(struct.pack('>7d', *self.torque[:7]))
         buf.write(struct.pack(">b", self.reset_fault))
 
@@ -78,7 +96,10 @@ class wam_command_t(object):
     @staticmethod
     def _decode_one(buf):
         self = wam_command_t()
-        self.utime, self.cause_utime, self.state_utime = struct.unpack(">qqq", buf.read(24))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.cause_utime, self.state_utime = struct.unpack(">qqq", buf.read(24))
         self.torque = struct.unpack('>7d', buf.read(56))
         self.reset_fault = bool(struct.unpack('b', buf.read(1))[0])
         return self
@@ -86,7 +107,7 @@ class wam_command_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if wam_command_t in parents: return 0
-        tmphash = (0x3876aeb36ca65021) & 0xffffffffffffffff
+        tmphash = (0x5409101c3a5d25a6) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

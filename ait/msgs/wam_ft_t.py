@@ -16,16 +16,29 @@ class wam_ft_t(object):
     alone, so a held object's weight shows up directly.
     """
 
-    __slots__ = ["utime", "force", "torque"]
+    __slots__ = ["utime", "publisher", "publisher_id", "force", "torque"]
 
-    __typenames__ = ["int64_t", "double", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "double", "double"]
 
-    __dimensions__ = [None, [3], [3]]
+    __dimensions__ = [None, None, None, [3], [3]]
 
     def __init__(self):
         self.utime = 0
         """
         us, runtime clock, time of the measurement
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -50,6 +63,11 @@ class wam_ft_t(object):
 
     def _encode_one(self, buf):
         buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">q", self.publisher_id))
         buf.write(struct.pack('>3d', *self.force[:3]))
         buf.write(struct.pack('>3d', *self.torque[:3]))
 
@@ -67,6 +85,9 @@ class wam_ft_t(object):
     def _decode_one(buf):
         self = wam_ft_t()
         self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id = struct.unpack(">q", buf.read(8))[0]
         self.force = struct.unpack('>3d', buf.read(24))
         self.torque = struct.unpack('>3d', buf.read(24))
         return self
@@ -74,7 +95,7 @@ class wam_ft_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if wam_ft_t in parents: return 0
-        tmphash = (0x7b79b024e3751c5a) & 0xffffffffffffffff
+        tmphash = (0xecadfe3dd35c1966) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

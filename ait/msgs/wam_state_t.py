@@ -13,11 +13,11 @@ class wam_state_t(object):
     Joint order J1..J7 (base yaw .. wrist twist), angles as in the DH table of the robot description.
     """
 
-    __slots__ = ["utime", "command_utime", "position", "velocity", "torque", "safety", "safety_reason"]
+    __slots__ = ["utime", "publisher", "publisher_id", "command_utime", "position", "velocity", "torque", "safety", "safety_reason"]
 
-    __typenames__ = ["int64_t", "int64_t", "double", "double", "double", "int8_t", "string"]
+    __typenames__ = ["int64_t", "string", "int64_t", "int64_t", "double", "double", "double", "int8_t", "string"]
 
-    __dimensions__ = [None, None, [7], [7], [7], None, None]
+    __dimensions__ = [None, None, None, None, [7], [7], [7], None, None]
 
     SAFETY_ACTIVE = 0
     """ motors follow WAM_COMMAND torques """
@@ -34,6 +34,19 @@ class wam_state_t(object):
         self.utime = 0
         """
         us, runtime clock, time of the measurement
+        LCM Type: int64_t
+        """
+
+        self.publisher = ""
+        """
+        the service that published this message, set by the runtime ("" from a tool or a test)
+        LCM Type: string
+        """
+
+        self.publisher_id = 0
+        """
+        that service's start: a new id each time it starts (in lockstep derived from the seed), which
+        tells a restarted or second instance from the one before
         LCM Type: int64_t
         """
 
@@ -83,7 +96,12 @@ class wam_state_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qq", self.utime, self.command_utime))
+        buf.write(struct.pack(">q", self.utime))
+        __publisher_encoded = self.publisher.encode('utf-8')
+        buf.write(struct.pack('>I', len(__publisher_encoded)+1))
+        buf.write(__publisher_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">qq", self.publisher_id, self.command_utime))
         buf.write(struct.pack('>7d', *self.position[:7]))
         buf.write(struct.pack('>7d', *self.velocity[:7]))
         buf.write(struct.pack('>7d', *self.torque[:7]))
@@ -106,7 +124,10 @@ class wam_state_t(object):
     @staticmethod
     def _decode_one(buf):
         self = wam_state_t()
-        self.utime, self.command_utime = struct.unpack(">qq", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __publisher_len = struct.unpack('>I', buf.read(4))[0]
+        self.publisher = buf.read(__publisher_len)[:-1].decode('utf-8', 'replace')
+        self.publisher_id, self.command_utime = struct.unpack(">qq", buf.read(16))
         self.position = struct.unpack('>7d', buf.read(56))
         self.velocity = struct.unpack('>7d', buf.read(56))
         self.torque = struct.unpack('>7d', buf.read(56))
@@ -118,7 +139,7 @@ class wam_state_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if wam_state_t in parents: return 0
-        tmphash = (0xc085efab6b8113d) & 0xffffffffffffffff
+        tmphash = (0x7a6053fd908a029d) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -15,6 +15,12 @@ A real-time host also refuses a message whose ``utime`` is further than ``utime_
 its own clock: a stale or replayed message on the bus, or a publisher whose clock is off (another
 machine without NTP); TASK, sent again with the utime it had, is exempt. In lockstep every service
 shares one virtual clock, and a replay's messages carry the log's, so there is no window.
+
+Every message goes out with the service's identity (``publisher``, ``publisher_id``: its name and
+the id of this start). A hardware stream or the arm's commands (the contract's ``one_publisher_s``)
+is taken from one publisher at a time: another's messages are refused as "second publisher", and
+the service reports DEGRADED while they come, until the one it had has been silent that long (a
+restarted or standby publisher then takes over).
 """
 
 import logging
@@ -81,7 +87,7 @@ class ServiceContext:
 class ServiceHost:
     def __init__(self, service_cls: type[Service], params, *, publish_bytes: Callable[[str, bytes], None],
                  rng: np.random.Generator, pid: int, measure_wall_time: bool, loss: Loss | None = None,
-                 utime_window_us: int | None = None):
+                 utime_window_us: int | None = None, start_id: int = 0):
         service_cls.check_declarations()
         self.name = service_cls.name
         self.log = logging.getLogger(f"ait.{self.name}")
@@ -106,6 +112,8 @@ class ServiceHost:
                   TaskStats(HEARTBEAT_CHANNEL, 1e6 / HEARTBEAT_PERIOD_US)),
         ]
         self.utime_window_us = utime_window_us
+        self.start_id = start_id
+        self.second_publishers: dict[str, int] = {}  # channel: refused since the last heartbeat
         # a service that receives none of the lossy channels reports no injected drops
         self.loss = loss if loss and any(i.channel in loss.fractions for i in service_cls.inputs) else None
         self.subscriptions = [Subscription(i.channel, _queue_length(i),
@@ -182,6 +190,7 @@ class ServiceHost:
             raise ValueError(f"{self.name} publishes on {channel!r}, which it does not declare in outputs") from None
         if type(msg) is not expected:
             raise TypeError(f"{channel} carries {expected.__name__}, not {type(msg).__name__}")
+        msg.publisher, msg.publisher_id = self.name, self.start_id
         check(msg)
         self._publish_bytes(channel, encode(msg))
         self.published += 1
@@ -189,6 +198,7 @@ class ServiceHost:
     # --- internals ------------------------------------------------------------------------------
 
     def _send(self, channel: str, msg) -> None:
+        msg.publisher, msg.publisher_id = self.name, self.start_id
         self._publish_bytes(channel, codec(type(msg)).encode(msg))
         self.published += 1
 
@@ -207,6 +217,7 @@ class ServiceHost:
         timed, durations, key = self.measures_wall_time, self.handler_stats[channel].duration_s, ("handler", channel)
         perf_counter = time.perf_counter
         window = self.utime_window_us if contract_channel(channel).fresh_utime else None
+        one_publisher = _OnePublisher(channel, self) if contract_channel(channel).one_publisher_s else None
 
         def deliver(data: bytes, now: int) -> None:
             self.received += 1
@@ -220,6 +231,8 @@ class ServiceHost:
                 return self._reject(channel, exc.reason, now)
             if window is not None and not -window <= msg.utime - now <= window:
                 return self._reject(channel, "utime far from the clock", now)
+            if one_publisher is not None and not one_publisher.takes(msg, now):
+                return self._reject(channel, "second publisher", now)
             started = perf_counter() if timed else 0.0
             try:  # _guarded, inline: one call less per message
                 handler(msg, now)
@@ -249,9 +262,38 @@ class ServiceHost:
     def _reported_state(self) -> tuple[int, str]:
         new_errors = self.handler_errors - self._errors_at_last_heartbeat
         self._errors_at_last_heartbeat = self.handler_errors
-        if self.state == msgs.heartbeat_t.STATE_RUNNING and new_errors:
-            return msgs.heartbeat_t.STATE_DEGRADED, f"{new_errors} handler errors since the last heartbeat"
-        return self.state, self.detail
+        seconds, self.second_publishers = self.second_publishers, {}
+        if self.state != msgs.heartbeat_t.STATE_RUNNING or not (new_errors or seconds):
+            return self.state, self.detail
+        problems = [f"{new_errors} handler errors since the last heartbeat"] if new_errors else []
+        problems += [f"a second publisher on {channel}: {count} refused since the last heartbeat"
+                     for channel, count in sorted(seconds.items())]
+        return msgs.heartbeat_t.STATE_DEGRADED, "; ".join(problems)
+
+
+class _OnePublisher:
+    """The publisher a host takes one channel from: the first heard, then another only once the one
+    it had has been silent for the channel's ``one_publisher_s``."""
+
+    def __init__(self, channel: str, host: "ServiceHost"):
+        self.channel, self.host = channel, host
+        self.release_us = round(contract_channel(channel).one_publisher_s * 1e6)
+        self.source: tuple[str, int] | None = None
+        self.heard_us = 0
+
+    def takes(self, msg, now: int) -> bool:
+        source = (msg.publisher, msg.publisher_id)
+        if source != self.source:
+            if self.source is not None and now - self.heard_us <= self.release_us:
+                seconds = self.host.second_publishers
+                seconds[self.channel] = seconds.get(self.channel, 0) + 1
+                return False
+            if self.source is not None:
+                self.host._throttled.warning(("publisher", self.channel), now, f"{self.host.name}: {self.channel} "
+                                             f"now from {source[0] or 'no service'} (start {source[1]})")
+            self.source = source
+        self.heard_us = now
+        return True
 
 
 def _output(channel: str) -> tuple[type, Callable[[object], None], Callable[[object], bytes]]:

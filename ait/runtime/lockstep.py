@@ -30,6 +30,15 @@ def service_rng(seed: int, service_name: str) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(zlib.crc32(service_name.encode()),)))
 
 
+START_ID_KEY = 0x5EED1D  # the start ids' own branch of a seed, beside the services' streams
+
+
+def seeded_start_id(seed: int, service_name: str) -> int:
+    """A service's start id in a lockstep rig of ``seed``: the same in every run, so its messages are."""
+    state = np.random.SeedSequence(seed, spawn_key=(zlib.crc32(service_name.encode()), START_ID_KEY))
+    return int(state.generate_state(1, np.uint64)[0] >> 1)  # an int64_t's range
+
+
 @dataclass(order=True)
 class _Due:
     deadline_us: int
@@ -43,9 +52,10 @@ class Lockstep:
     test or batch script talk to the services through the same bus."""
 
     def __init__(self, seed: int = 0, start_utime: int = DEFAULT_START_UTIME, record: Path | None = None,
-                 loss: Mapping[str, float] | None = None):
+                 loss: Mapping[str, float] | None = None, start_ids: Mapping[str, int] | None = None):
         self.seed = seed
         self.loss = dict(loss or {})  # channel: fraction each receiving service loses (ait.runtime.loss)
+        self.start_ids = dict(start_ids or {})  # service: start id, where not the seed's (a replay: the log's)
         self.now = start_utime
         self._lc = lcm.LCM("memq://")
         self._hosts: list[ServiceHost] = []
@@ -66,7 +76,8 @@ class Lockstep:
         host = ServiceHost(service_cls, params if params is not None else service_cls.Params(),
                            publish_bytes=self._lc.publish, rng=service_rng(self.seed, service_cls.name),
                            pid=0, measure_wall_time=False,
-                           loss=Loss(self.loss, loss_rng(self.seed, service_cls.name)) if self.loss else None)
+                           loss=Loss(self.loss, loss_rng(self.seed, service_cls.name)) if self.loss else None,
+                           start_id=self.start_ids.get(service_cls.name, seeded_start_id(self.seed, service_cls.name)))
         for sub in host.subscriptions:
             self._lc.subscribe(sub.channel, self._deliverer(host))
         self._hosts.append(host)

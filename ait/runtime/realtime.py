@@ -70,7 +70,7 @@ def run_realtime(service_cls: type[Service], params, *, url: str | None = None,
     rng = np.random.default_rng() if seed is None else service_rng(seed, service_cls.name)
     host = ServiceHost(service_cls, params, publish_bytes=lc.publish, rng=rng, pid=os.getpid(), measure_wall_time=True,
                        loss=Loss(loss, loss_rng(seed, service_cls.name)) if loss else None,
-                       utime_window_us=utime_window_us)
+                       utime_window_us=utime_window_us, start_id=int.from_bytes(os.urandom(8), "big") >> 1)
     _tighten_timer_slack()
     # before the first subscription starts LCM's receive thread, which inherits the priority: a
     # loop's messages must not wait for a thread that every other process can run before

@@ -15,9 +15,11 @@ from pathlib import Path
 
 import lcm
 
+from ait.contract import CHANNELS
 from ait.rig.config import RigConfig
 from ait.rig.lockstep import compose
 from ait.runtime.cli import add_rig_args, rig_config
+from ait.runtime.codecs import codec
 from ait.runtime.params import ParamError
 
 
@@ -55,7 +57,8 @@ def replay(log_path: Path, config: RigConfig, channels: list[str] | None = None,
     if not fed_events:
         raise ReplayError(f"{log_path}: no events on {', '.join(sorted(fed)) or 'no channel'}: nothing to feed")
     replayed: dict[str, list[bytes]] = {channel: [] for channel in outputs}
-    with compose(config, start_utime=fed_events[0].timestamp, record=record) as sim:
+    start_ids = logged_start_ids(event for event in events if event.channel in outputs)
+    with compose(config, start_utime=fed_events[0].timestamp, record=record, start_ids=start_ids) as sim:
         for channel in outputs:
             sim.tap(re.escape(channel), lambda channel, data, now: replayed[channel].append(data))
         sim.start()
@@ -67,6 +70,18 @@ def replay(log_path: Path, config: RigConfig, channels: list[str] | None = None,
         Comparison(channel, len(recorded[channel]), len(replayed[channel]),
                    sum(a == b for a, b in zip(recorded[channel], replayed[channel])))
         for channel in outputs]
+
+
+def logged_start_ids(events) -> dict[str, int]:
+    """Each publisher's start id in these events (its first): the replayed services take theirs, so
+    that what they publish can match the log byte for byte."""
+    ids: dict[str, int] = {}
+    for event in events:
+        known = CHANNELS.get(event.channel)
+        msg = codec(known.type).decode(event.data) if known else None
+        if msg is not None:  # else not a channel of the contract, or not a whole message of its type
+            ids.setdefault(msg.publisher, msg.publisher_id)
+    return ids
 
 
 def run(args) -> int:

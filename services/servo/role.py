@@ -4,9 +4,11 @@ The arm tells every listener which command its motors applied last (WAM_STATE.co
 servo needs no other channel to know whether the arm is being commanded: a servo that is not
 commanding takes the arm when the applied command has grown older than its patience (the active
 servo died or stalled; well within the arm's 50 ms watchdog), and a primary (not ``standby``) also
-takes an arm that was never commanded (the rig's start). A standby that finds another servo's
-commands applied while it commands steps back, so a primary that stalled and came back, or a
-restarted one, is never fought; a primary never steps back, so one rig runs one primary.
+takes an arm that was never commanded (the rig's start). The arm takes its commands from one servo
+at a time (the contract's one publisher per stream), so a servo that finds another's commands
+applied while it commands has had its own refused, and steps back: a primary that stalled and came
+back, or a restarted one, never fights the standby that took over, and of two that took the arm at
+once the one whose commands the arm took goes on.
 """
 
 from collections import deque
@@ -33,7 +35,7 @@ class Role:
             self.commanding = bool(reason)
             self.sent.clear()
             return f"takes the arm: {reason}" if reason else ""
-        if self.standby and self.sent and command_utime > self.sent[0] and command_utime not in self.sent:
+        if self.sent and command_utime > self.sent[0] and command_utime not in self.sent:
             self.commanding = False
             return "steps back: another servo commands the arm"
         return ""

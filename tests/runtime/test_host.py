@@ -69,3 +69,59 @@ def test_without_a_window_every_utime_is_taken():
     host = taker(utime_window_us=None)  # lockstep: one virtual clock; a replay: the log's
     host.deliver("USER_COMMAND", user_command(0).encode(), 10_000_000)
     assert host.service.taken == [0] and not host.rejects
+
+
+class ArmWatcher(Service):
+    """Keeps the utime of each WAM_STATE it is handed."""
+
+    name = "arm_watcher"
+    inputs = (Input("WAM_STATE", "on_state"),)
+
+    def start(self, now):
+        self.taken = []
+
+    def on_state(self, msg, now):
+        self.taken.append(msg.utime)
+
+
+def arm_state(utime: int, publisher: str, publisher_id: int) -> bytes:
+    state = msgs.wam_state_t()
+    state.utime, state.publisher, state.publisher_id = utime, publisher, publisher_id
+    return state.encode()
+
+
+def test_a_hardware_stream_is_taken_from_one_publisher_and_from_another_once_it_fell_silent():
+    host = ServiceHost(ArmWatcher, ArmWatcher.Params(), publish_bytes=lambda channel, data: None,
+                       rng=np.random.default_rng(0), pid=0, measure_wall_time=False)
+    host.start(0)
+    ms = 1000
+    host.deliver("WAM_STATE", arm_state(0, "emulator", 7), 0)
+    host.deliver("WAM_STATE", arm_state(1, "emulator", 8), 2 * ms)  # restarted, while the first still runs
+    host.deliver("WAM_STATE", arm_state(2, "intruder", 7), 4 * ms)
+    host.deliver("WAM_STATE", arm_state(3, "emulator", 7), 50 * ms)  # 50 ms after its last: still its own
+    host.deliver("WAM_STATE", arm_state(4, "intruder", 7), 100 * ms)  # 50 ms of silence: not yet another's
+    host.deliver("WAM_STATE", arm_state(5, "emulator", 8), 100 * ms + 1)  # more than 50 ms: the new start's
+    host.deliver("WAM_STATE", arm_state(6, "emulator", 7), 102 * ms)
+    assert host.service.taken == [0, 3, 5]
+    assert dict(host.rejects) == {("WAM_STATE", "second publisher"): 4}
+    beats = []
+    host._publish_bytes = lambda channel, data: beats.append(msgs.heartbeat_t.decode(data))
+    host.heartbeat(1_000_000)
+    host.heartbeat(2_000_000)
+    assert [(b.state, b.detail) for b in beats] == [
+        (msgs.heartbeat_t.STATE_DEGRADED, "a second publisher on WAM_STATE: 4 refused since the last heartbeat"),
+        (msgs.heartbeat_t.STATE_RUNNING, "")]
+    assert (beats[0].publisher, beats[0].publisher_id) == ("arm_watcher", 0), "it says who it is"
+
+
+def test_what_a_service_publishes_carries_its_name_and_start():
+    with Lockstep(seed=3) as sim, Lockstep(seed=3) as again, Lockstep(seed=4) as other:
+        for rig in (sim, again, other):
+            rig.add(Ponger)
+        sent = []
+        sim.tap("SERVO_TARGET", lambda channel, data, now: sent.append(msgs.servo_target_t.decode(data)))
+        sim.start()
+        sim.publish("USER_COMMAND", user_command(sim.now))
+        ids = {rig.hosts[0].start_id for rig in (sim, again, other)}
+    assert [(m.publisher, m.publisher_id) for m in sent] == [("ponger", sim.hosts[0].start_id)]
+    assert len(ids) == 2, "the same start for the same seed, another for another"

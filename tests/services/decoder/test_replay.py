@@ -10,6 +10,7 @@ from pathlib import Path
 import lcm
 import pytest
 
+from ait import msgs
 from ait.rig.config import RigConfig
 from ait.runtime import Lockstep
 from ait.tools.lcm_install import native_binary
@@ -108,6 +109,13 @@ def wait_until_logging(logs: Path, timeout_s: float = 10.0) -> None:
 N_BINS = 100  # 3 s at 33 Hz
 
 
+def same_start(data: bytes) -> bytes:
+    """A command as the decoder's first start would have sent it: another start has another id."""
+    command = msgs.user_command_t.decode(data)
+    command.publisher_id = 0
+    return command.encode()
+
+
 @pytest.mark.slow
 @pytest.mark.network
 def test_bins_logged_by_lcm_logger_and_played_by_lcm_logplayer_give_the_live_commands(decoder_path, tmp_path):
@@ -141,7 +149,9 @@ def test_bins_logged_by_lcm_logger_and_played_by_lcm_logplayer_give_the_live_com
         assert player.wait(10) == 0
     finally:
         stop(decoder)
-    assert replayed.received == live.received, "the commands of the played log are the live ones, bit for bit"
+    assert [same_start(data) for data in replayed.received] == [same_start(data) for data in live.received], \
+        "the commands of the played log are the live ones, bit for bit but for the decoder's start"
+    assert len({msgs.user_command_t.decode(data).publisher_id for data in live.received + replayed.received}) == 2
 
     fed, comparisons = replay(log, decoder_rig(decoder_path))
     assert (fed, comparisons[0].identical) == (N_BINS, N_BINS), "and so are those of ait replay in lockstep"

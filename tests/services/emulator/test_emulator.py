@@ -139,6 +139,8 @@ def test_a_command_computed_before_a_reset_is_not_applied_to_the_arm_the_reset_m
     rig.sim.publish("SIM_CONTROL", sim_control(msgs.sim_control_t.OP_RESET))
     stale = command((0, 0, 0, 0, 0, 0, 6.0))  # full torque on the wrist twist
     stale.state_utime = before_reset.utime
+    servo = next(host for host in rig.sim.hosts if host.service is rig.others[0])  # the arm takes its commands
+    stale.publisher, stale.publisher_id = servo.name, servo.start_id  # from this one
     for _ in range(20):
         rig.sim.publish("WAM_COMMAND", stale)
         rig.sim.run_for(0.002)
@@ -147,6 +149,7 @@ def test_a_command_computed_before_a_reset_is_not_applied_to_the_arm_the_reset_m
     assert rig.emulator.ctx.metrics["stale_commands"] == 20
     fresh = command()
     fresh.state_utime = after.utime
+    fresh.publisher, fresh.publisher_id = stale.publisher, stale.publisher_id
     rig.sim.publish("WAM_COMMAND", fresh)
     rig.sim.run_for(0.002)
     assert rig.last("WAM_STATE").safety == ACTIVE, "a command computed after the reset activates the arm"

@@ -21,7 +21,8 @@ def test_a_standby_takes_the_arm_once_the_applied_command_is_older_than_its_pati
     assert standby.update(126_000, 122_000) == "" and standby.commanding
 
 
-def test_a_standby_steps_back_for_another_servos_commands_and_a_primary_never_does():
+def test_a_servo_steps_back_for_another_servos_commands_the_primary_too():
+    """The arm takes one servo's commands at a time: another's applied means this one's were refused."""
     standby = Role(standby=True, patience_us=PATIENCE_US)
     standby.update(130_000, 100_000)
     for utime in (130_000, 132_000):
@@ -31,7 +32,8 @@ def test_a_standby_steps_back_for_another_servos_commands_and_a_primary_never_do
     primary = Role(standby=False, patience_us=PATIENCE_US)
     primary.update(1_000, 0)
     primary.sent_command(1_000)
-    assert primary.update(5_000, 4_000) == "" and primary.commanding
+    assert primary.update(3_000, 1_000) == "" and primary.commanding, "its own command applied"
+    assert primary.update(5_000, 4_000) == "steps back: another servo commands the arm"
 
 
 def test_a_restarted_primary_listens_while_another_servo_commands():
