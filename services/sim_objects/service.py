@@ -6,7 +6,8 @@ and yaw perturbed by Gaussian noise, as the scene was ``latency_s`` ago. Like pe
 templates it sees every object standing upright, turned only about z and only within its yaw
 symmetry (a ball or a can: not at all), so a rolling ball's grasps do not roll with it. An object
 missed is kept, with the time it was last seen, for ``keep_s``. Track ids are stable per scene
-instance.
+instance. An object that fell off the table (PyBullet's world has no floor: it falls on) is out of
+sight once it has left the lab, as the contract's scene bound says.
 """
 
 import math
@@ -20,6 +21,7 @@ from ait import msgs
 from ait.model_library.fields import ModelLibraryError
 from ait.model_library.objects import load_object
 from ait.runtime import Input, ParamError, Periodic, Service, param
+from ait.validation import MAX_SCENE_M
 
 
 @dataclass(frozen=True)
@@ -62,7 +64,7 @@ class SimObjects(Service):
         if snapshot is None:
             return
         for obj in snapshot.objects:
-            if not _movable(obj.type):
+            if not _movable(obj.type) or not math.hypot(*obj.position) <= MAX_SCENE_M:
                 continue
             if self.ctx.rng.random() < self.params.detection_probability:
                 self.seen[obj.name] = self._detected(obj, snapshot.utime)

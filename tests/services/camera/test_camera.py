@@ -178,6 +178,8 @@ def test_an_unknown_object_type_is_logged_once_counted_and_the_rest_is_shown(cam
                                         "640x480"),
     (dict(near_clip_m=5.0), "near_clip_m: must satisfy 0 < near_clip_m < far_clip_m"),
     (dict(look_at_m=CameraParams().camera_position_m), "look_at_m: is the camera position itself"),
+    (dict(camera_position_m=(6.0, 8.0, 1.0)), "camera_position_m: is 10.0 m from the arm's base; the contract's "
+                                              "scene ends at 10 m"),
 ])
 def test_parameters_the_camera_cannot_work_with_are_refused(values, reason):
     with pytest.raises(ParamError, match=reason):

@@ -72,3 +72,27 @@ def test_objects_are_seen_upright_turned_within_their_symmetry_as_perception_fit
     # a quarter turn and 0.3, is the level one after x
     assert seen_yaw(quaternion("yz", -quarter, 0.3), quarter, 0.0) == pytest.approx(0.3)
     assert seen_yaw(quaternion("xyz", 0.7, 1.1, 0.4), 0.0, 0.05) == 0.0, "a rolled ball: any yaw looks alike"
+
+
+def test_an_object_that_fell_out_of_the_lab_is_out_of_sight_and_the_others_still_reported():
+    """PyBullet's world has no floor: a block knocked off the table falls on, and one OBJECTS with it
+    past the contract's 10 m would be refused whole (the assist would see no object at all)."""
+    from ait.runtime.host import ServiceHost
+
+    sent = []
+    host = ServiceHost(SimObjects, SimObjectsParams(latency_s=0.0, detection_probability=1.0),
+                       publish_bytes=lambda channel, data: sent.append(msgs.objects_t.decode(data)),
+                       rng=np.random.default_rng(0), pid=0, measure_wall_time=False)
+    host.start(0)
+    truth = msgs.sim_truth_t()
+    truth.utime = 100_000
+    for name, z in (("on_table", 0.05), ("falling", -9.9), ("fallen", -10.1)):
+        obj = msgs.sim_object_t()
+        obj.name, obj.type, obj.position, obj.orientation = name, "cube_75mm", (0.5, 0.1, z), (0, 0, 0, 1)
+        truth.objects.append(obj)
+    truth.num_objects = len(truth.objects)
+    host.deliver("SIM_TRUTH", truth.encode(), 100_000)
+    publish = next(timer for timer in host.timers if timer.name == "publish")
+    publish.fire(200_000, 0.1, 0.0)
+    assert host.handler_errors == 0
+    assert [(o.track_id, round(o.position[2], 1)) for o in sent[-1].objects] == [(0, 0.1), (1, -9.9)]
