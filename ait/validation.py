@@ -185,8 +185,13 @@ def _within_reach(position: Sequence[float], field: str) -> None:
         raise InvalidMessage(f"{field} out of reach")
 
 
+def in_scene(position: Sequence[float]) -> bool:
+    """Whether a position (world frame) lies within the lab, where what is seen or placed lies."""
+    return math.hypot(*position) <= MAX_SCENE_M
+
+
 def _within_scene(position: Sequence[float], field: str) -> None:
-    if not math.hypot(*position) <= MAX_SCENE_M:
+    if not in_scene(position):
         raise InvalidMessage(f"{field} outside the scene")
 
 

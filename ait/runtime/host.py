@@ -113,7 +113,7 @@ class ServiceHost:
         ]
         self.utime_window_us = utime_window_us
         self.start_id = start_id
-        self.second_publishers: dict[str, int] = {}  # channel: refused since the last heartbeat
+        self._one_publishers: list[_OnePublisher] = []  # one per channel taken from one publisher at a time
         # a service that receives none of the lossy channels reports no injected drops
         self.loss = loss if loss and any(i.channel in loss.fractions for i in service_cls.inputs) else None
         self.subscriptions = [Subscription(i.channel, _queue_length(i),
@@ -217,7 +217,10 @@ class ServiceHost:
         timed, durations, key = self.measures_wall_time, self.handler_stats[channel].duration_s, ("handler", channel)
         perf_counter = time.perf_counter
         window = self.utime_window_us if contract_channel(channel).fresh_utime else None
-        one_publisher = _OnePublisher(channel, self) if contract_channel(channel).one_publisher_s else None
+        one_publisher = None
+        if (release_s := contract_channel(channel).one_publisher_s) is not None:
+            one_publisher = _OnePublisher(channel, round(release_s * 1e6), self._took_over)
+            self._one_publishers.append(one_publisher)
 
         def deliver(data: bytes, now: int) -> None:
             self.received += 1
@@ -262,38 +265,45 @@ class ServiceHost:
     def _reported_state(self) -> tuple[int, str]:
         new_errors = self.handler_errors - self._errors_at_last_heartbeat
         self._errors_at_last_heartbeat = self.handler_errors
-        seconds, self.second_publishers = self.second_publishers, {}
+        seconds = {lock.channel: lock.refused_since_reported() for lock in self._one_publishers}
+        seconds = {channel: count for channel, count in sorted(seconds.items()) if count}
         if self.state != msgs.heartbeat_t.STATE_RUNNING or not (new_errors or seconds):
             return self.state, self.detail
         problems = [f"{new_errors} handler errors since the last heartbeat"] if new_errors else []
         problems += [f"a second publisher on {channel}: {count} refused since the last heartbeat"
-                     for channel, count in sorted(seconds.items())]
+                     for channel, count in seconds.items()]
         return msgs.heartbeat_t.STATE_DEGRADED, "; ".join(problems)
+
+    def _took_over(self, channel: str, source: tuple[str, int], now: int) -> None:
+        self._throttled.warning(("publisher", channel), now,
+                                f"{self.name}: {channel} now from {source[0] or 'no service'} (start {source[1]})")
 
 
 class _OnePublisher:
     """The publisher a host takes one channel from: the first heard, then another only once the one
-    it had has been silent for the channel's ``one_publisher_s``."""
+    it had has been silent for ``release_us`` (``took_over(channel, source, now)`` is told)."""
 
-    def __init__(self, channel: str, host: "ServiceHost"):
-        self.channel, self.host = channel, host
-        self.release_us = round(contract_channel(channel).one_publisher_s * 1e6)
+    def __init__(self, channel: str, release_us: int, took_over: Callable[[str, tuple[str, int], int], None]):
+        self.channel, self.release_us, self._took_over = channel, release_us, took_over
         self.source: tuple[str, int] | None = None
         self.heard_us = 0
+        self.refused = self._reported = 0
 
     def takes(self, msg, now: int) -> bool:
         source = (msg.publisher, msg.publisher_id)
         if source != self.source:
             if self.source is not None and now - self.heard_us <= self.release_us:
-                seconds = self.host.second_publishers
-                seconds[self.channel] = seconds.get(self.channel, 0) + 1
+                self.refused += 1
                 return False
             if self.source is not None:
-                self.host._throttled.warning(("publisher", self.channel), now, f"{self.host.name}: {self.channel} "
-                                             f"now from {source[0] or 'no service'} (start {source[1]})")
+                self._took_over(self.channel, source, now)
             self.source = source
         self.heard_us = now
         return True
+
+    def refused_since_reported(self) -> int:
+        count, self._reported = self.refused - self._reported, self.refused
+        return count
 
 
 def _output(channel: str) -> tuple[type, Callable[[object], None], Callable[[object], bytes]]:

@@ -18,7 +18,7 @@ from ait import msgs
 from ait.images import COLOR_ENCODINGS, DEPTH_ENCODINGS, encode_color, encode_depth
 from ait.pinhole import Intrinsics
 from ait.runtime import Input, ParamError, Periodic, Service, param
-from ait.validation import MAX_SCENE_M
+from ait.validation import MAX_SCENE_M, in_scene
 from services.camera.mirror import OPEN_HAND, HandAngles, Mirror, ObjectPose
 from services.camera.noise import DepthNoise, noisy_depth
 from services.camera.optics import camera2world_from_look_at
@@ -55,7 +55,7 @@ class CameraParams:
         if not 0 < self.near_clip_m < self.far_clip_m:
             raise ParamError(f"must satisfy 0 < near_clip_m < far_clip_m, got {self.near_clip_m} and "
                              f"{self.far_clip_m}", "near_clip_m")
-        if not math.hypot(*self.camera_position_m) <= MAX_SCENE_M:
+        if not in_scene(self.camera_position_m):
             raise ParamError(f"is {math.hypot(*self.camera_position_m):.1f} m from the arm's base; the contract's "
                              f"scene ends at {MAX_SCENE_M:g} m", "camera_position_m")
         if np.allclose(self.camera_position_m, self.look_at_m):

@@ -21,7 +21,7 @@ from ait import msgs
 from ait.model_library.fields import ModelLibraryError
 from ait.model_library.objects import load_object
 from ait.runtime import Input, ParamError, Periodic, Service, param
-from ait.validation import MAX_SCENE_M
+from ait.validation import in_scene
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ class SimObjects(Service):
         if snapshot is None:
             return
         for obj in snapshot.objects:
-            if not _movable(obj.type) or not math.hypot(*obj.position) <= MAX_SCENE_M:
+            if not _movable(obj.type) or not in_scene(obj.position):
                 continue
             if self.ctx.rng.random() < self.params.detection_probability:
                 self.seen[obj.name] = self._detected(obj, snapshot.utime)
