@@ -59,6 +59,7 @@ class Lockstep:
         self.now = start_utime
         self._lc = lcm.LCM("memq://")
         self._hosts: list[ServiceHost] = []
+        self._subscriptions: dict[str, list] = {}  # per service: its LCM subscriptions
         self._queue: list[_Due] = []
         self._started = self._closed = False
         self._log = lcm.EventLog(str(record), "w", overwrite=True) if record else None
@@ -78,16 +79,29 @@ class Lockstep:
                            pid=0, measure_wall_time=False,
                            loss=Loss(self.loss, loss_rng(self.seed, service_cls.name)) if self.loss else None,
                            start_id=self.start_ids.get(service_cls.name, seeded_start_id(self.seed, service_cls.name)))
-        for sub in host.subscriptions:
-            self._lc.subscribe(sub.channel, self._deliverer(host))
+        self._subscriptions[host.name] = [self._lc.subscribe(sub.channel, self._deliverer(host))
+                                          for sub in host.subscriptions]
         self._hosts.append(host)
         return host.service
 
+    def kill(self, name: str) -> None:
+        """Ends a service as SIGKILL would, mid-run: it is not stopped, it just hears and does
+        nothing more (``ait rig chaos``'s kills, in lockstep)."""
+        host = self._host(name)
+        for subscription in self._subscriptions.pop(name):
+            self._lc.unsubscribe(subscription)
+        self._hosts.remove(host)
+        self._queue = [due for due in self._queue if due.host is not host]
+        heapq.heapify(self._queue)
+
     def service(self, name: str) -> Service:
         """The hosted service called ``name``, for tests and tools that look inside."""
+        return self._host(name).service
+
+    def _host(self, name: str) -> ServiceHost:
         for host in self._hosts:
             if host.name == name:
-                return host.service
+                return host
         raise KeyError(f"no service {name!r} in this rig; it has {', '.join(h.name for h in self._hosts)}")
 
     def publish(self, channel: str, msg_or_bytes) -> None:

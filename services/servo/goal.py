@@ -66,6 +66,12 @@ def follow(axis: Axis, command: AxisCommand, goal: np.ndarray, current: np.ndarr
     return axis.moved(current, lead), velocity + gains.pose_per_s * lead
 
 
+def slowed(command: AxisCommand, share: float) -> AxisCommand:
+    """``command`` at ``share`` of its speed: a velocity scaled, a pose approached slower (its
+    feed-forward and its speed cap scaled)."""
+    return AxisCommand(command.mode, command.pose, command.velocity * share, command.max_speed * share)
+
+
 def axis_commands(target: msgs.servo_target_t) -> tuple[AxisCommand, AxisCommand]:
     """The target's translation and rotation commands, as arrays once."""
     return (AxisCommand(target.translation_mode, np.array(target.position), np.array(target.linear_velocity),

@@ -60,6 +60,9 @@ class ServoParams:
     # deadman
     deadman_timeout_s: float = param(0.1, "stop when no valid target came for this long (3 bins at 33 Hz, as "
                                            "MoveIt Servo's incoming_command_timeout)")
+    deadman_slowdown_s: float = param(0.045, "a target older than this (a bin late at 33 Hz) is followed ever "
+                                             "slower, down to the stop at deadman_timeout_s: a dead upstream's "
+                                             "braking starts sooner, one lost target costs a little speed")
     # faults
     clear_watchdog_faults: bool = param(False, "clear a watchdog fault (no WAM_COMMAND in time: this servo "
                                                "restarted, or its host stalled) and take the arm back from "
@@ -78,6 +81,9 @@ class ServoParams:
         if not self.feedforward_time_constant_s > 0.0:
             raise ParamError(f"must be above 0 s, not {self.feedforward_time_constant_s}",
                              "feedforward_time_constant_s")
+        if not 0.0 < self.deadman_slowdown_s <= self.deadman_timeout_s:
+            raise ParamError(f"must be within (0, deadman_timeout_s = {self.deadman_timeout_s}] s, not "
+                             f"{self.deadman_slowdown_s}", "deadman_slowdown_s")
         if not 0.0 <= self.workspace_tolerance_m <= 0.05:
             raise ParamError(f"must be within [0, 0.05] m, not {self.workspace_tolerance_m}", "workspace_tolerance_m")
 

@@ -37,7 +37,7 @@ from ait.robot.kinematics import (
 )
 from ait.runtime import Input, Periodic, Service
 from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
-from services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow
+from services.servo.goal import POSE, ROTATION, TRANSLATION, Gains, axis_commands, follow, slowed
 from services.servo.hand import hand_motors
 from services.servo.joint_control import JointLoop, StallDetector
 from services.servo.limits import (
@@ -93,6 +93,7 @@ class Servo(Service):
                             arm.position_limits_rad[:, 1] - p.joint_margin_rad)
         self.speed_limits = np.array(p.velocity_fractions) * arm.velocity_limits_rad_s
         self.accel_limits = np.array(p.acceleration_limits_rad_s2)
+        self.slowdown_us = p.deadman_slowdown_s * 1e6
         self.gains = (Gains(p.pose_gain_per_s, p.leash_m), Gains(p.pose_gain_per_s, p.leash_rad))
         self.profile = find_profile(p.default_profile)
         self.target: msgs.servo_target_t | None = None
@@ -216,7 +217,7 @@ class Servo(Service):
         self.ctx.metrics["stopped"] = float(stopping)
         if stopping:
             self.goal_position, self.goal_rotation = pose[:3, 3], pose[:3, :3]
-        twist = np.zeros(6) if stopping else self._twist(pose, dt)
+        twist = np.zeros(6) if stopping else self._twist(pose, dt, self._freshness(now))
         twist[:3] = clip_to_box(pose[:3, 3], twist[:3], *self.box, p.workspace_decel_m_s2, p.workspace_return_per_s)
         secondary = np.zeros(7) if stopping else (
             toward_pose(self.q_ref, self.description.arm.neutral_rad, p.neutral_gain_per_s)
@@ -243,6 +244,8 @@ class Servo(Service):
         if guard < 1.0:
             qd = qd * guard
             self.ctx.metrics["box_guarded_steps"] += 1
+        if stopping and not qd.any() and self.qd_command.any():  # the reference came to rest: the arm, a few
+            self.q_ref = q.copy()  # mrad past it or short of it, is held where it is, not pulled back or on
         self.qd_command = qd
         self.q_ref = self.q_ref + qd * dt
         return qd, yielding
@@ -261,9 +264,9 @@ class Servo(Service):
         share = min(1.0, dt / self.params.feedforward_time_constant_s)
         return self.acceleration + (acceleration - self.acceleration) * share
 
-    def _twist(self, pose: np.ndarray, dt: float) -> np.ndarray:
-        """The twist toward the goal, which moves with the target (see ``goal.follow``)."""
-        translation, rotation = self.commands
+    def _twist(self, pose: np.ndarray, dt: float, share: float) -> np.ndarray:
+        """The twist toward the goal, which moves with the target (see ``goal.follow``) at ``share`` of its speed."""
+        translation, rotation = self.commands if share == 1.0 else (slowed(command, share) for command in self.commands)
         self.goal_position, linear = follow(TRANSLATION, translation, self.goal_position, pose[:3, 3], self.gains[0],
                                             dt)
         self.goal_rotation, angular = follow(ROTATION, rotation, self.goal_rotation, pose[:3, :3], self.gains[1], dt)
@@ -314,6 +317,15 @@ class Servo(Service):
         """The deadman: no valid target for the timeout (or none yet). The arm brakes within the
         acceleration limits and holds the pose where it stops."""
         return self.target is None or now - self.target_us > self.params.deadman_timeout_s * 1e6
+
+    def _freshness(self, now: int) -> float:
+        """The share of its speed the target is followed at: all of it until ``deadman_slowdown_s``, then
+        less and less, to none at the deadman's timeout. A stop that starts when the timeout ends takes
+        the timeout plus the braking; this one brakes from the slowdown on."""
+        age_us, slowdown_us, timeout_us = now - self.target_us, self.slowdown_us, self.params.deadman_timeout_s * 1e6
+        if age_us <= slowdown_us:
+            return 1.0
+        return max(0.0, (timeout_us - age_us) / (timeout_us - slowdown_us))  # not called past the timeout
 
     def _saved(self, msg: msgs.wam_state_t, now: int, dt: float) -> "_Step":
         return _Step(msg, now, dt, None if self.q_ref is None else self.q_ref.copy(), self.qd_command,

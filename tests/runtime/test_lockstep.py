@@ -73,6 +73,23 @@ def test_messages_are_delivered_in_publication_order_at_the_time_of_publication(
     assert seen == [(channel, now) for now in pings for channel in ("USER_COMMAND", "SERVO_TARGET")]
 
 
+def test_a_killed_service_neither_hears_nor_acts_and_the_others_go_on():
+    seen = []
+    with Lockstep() as sim:
+        pinger = sim.add(Pinger)
+        sim.add(Ponger)
+        sim.tap("USER_COMMAND|SERVO_TARGET", lambda channel, data, now: seen.append(channel))
+        sim.run_for(0.2)
+        sim.kill("ponger")  # it hears the pings no more
+        sim.run_for(0.2)
+        assert (seen.count("USER_COMMAND"), seen.count("SERVO_TARGET"), pinger.ctx.metrics["answers"]) == (8, 4, 4)
+        with pytest.raises(KeyError, match="no service 'ponger' in this rig; it has pinger"):
+            sim.service("ponger")
+        sim.kill("pinger")  # its timer fires no more
+        sim.run_for(0.2)
+    assert seen.count("USER_COMMAND") == 8
+
+
 def _log_digest(tmp_path, seed: int, name: str) -> str:
     path = tmp_path / f"{name}.lcmlog"
     with Lockstep(seed=seed, record=path) as sim:

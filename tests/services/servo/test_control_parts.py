@@ -6,10 +6,12 @@ import pytest
 from ait import msgs
 from ait.robot.description import load_description
 from ait.robot.kinematics import elbow_position, link_frames
+from ait.runtime import ParamError
 from services.servo.compliance import UnknownProfile, find_profile, unwanted_force, world_force, yield_velocity
 from services.servo.hand import IDLE, POSITION, VELOCITY, hand_motors
 from services.servo.joint_control import JointLoop, StallDetector
 from services.servo.nullspace import away_from_table, toward_pose
+from services.servo.params import ServoParams
 
 DESCRIPTION = load_description()
 
@@ -130,3 +132,10 @@ def test_a_pinch_closes_f1_and_f2_and_leaves_the_thumb_where_it_is():
     assert close.modes == (VELOCITY, VELOCITY, IDLE, IDLE) and close.values == (1.2, 1.2, 0.0, 0.0)
     squeeze = hand_motors(hand_target(Target.HAND_SQUEEZE, squeeze=0.3, hand_finger_still=still), 2.4)
     assert squeeze.modes == (VELOCITY, VELOCITY, IDLE, IDLE) and squeeze.efforts == (0.3, 0.3, 1.0, 1.0)
+
+
+@pytest.mark.parametrize("slowdown_s", [0.0, 0.101])
+def test_the_deadman_slowdown_lies_within_its_timeout(slowdown_s):
+    with pytest.raises(ParamError, match=r"must be within \(0, deadman_timeout_s = 0.1\] s") as raised:
+        ServoParams(deadman_timeout_s=0.1, deadman_slowdown_s=slowdown_s)
+    assert raised.value.args[1] == "deadman_slowdown_s"

@@ -100,6 +100,19 @@ def test_pushing_the_hand_onto_the_table_is_yielded_to_and_let_go(servo_rig):
     assert rig.servo.ctx.metrics["stalled_joints"] == 0, "the F/T saw the contact: no stall"
 
 
+def test_a_late_target_slows_the_hand_and_the_next_one_restores_its_speed(servo_rig):
+    rig = servo_rig()
+    moving = target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, 0.1, 0.0))
+    rig.drive(lambda t: moving, 1.5)
+    full = np.abs(rig.servo.qd_command).max()
+    rig.sim.run_for(0.06)  # a target 80 ms old: followed at (100 - 80) / (100 - 45) of its speed
+    slowed = np.abs(rig.servo.qd_command).max()
+    assert rig.servo.ctx.metrics["stopped"] == 0.0 and 0.3 * full < slowed < 0.8 * full
+    rig.drive(lambda t: moving, 1.0)
+    np.testing.assert_allclose(speed_over(rig.states, 0.5), [0.0, 0.1, 0.0], atol=0.005)
+    assert rig.servo.ctx.metrics["deadman_stops"] == 0
+
+
 def spawn_block(rig, position) -> msgs.sim_event_t:
     request = msgs.sim_control_t()
     request.op, request.request_id, request.name, request.type = request.OP_SPAWN, 1, "block", "release_platform"
@@ -122,17 +135,22 @@ def test_the_forearm_against_an_obstacle_stalls_ramps_down_and_recovers(servo_ri
     assert all(state.safety == ACTIVE for state in rig.states[100:])
 
 
-def test_the_deadman_stops_the_arm_within_the_timeout_and_the_braking_time(servo_rig):
-    """And the hand with it: the inertial feedforward keeps the soft wrist from swinging the hand on
-    (without it, 0.4 s more above 1 cm/s)."""
+def test_the_deadman_brakes_from_the_slowdown_on_and_holds_the_arm_where_it_stops(servo_rig):
+    """A target late by a bin starts the braking, so the reference rests by the later of the timeout
+    and the slowdown plus the braking time (not the timeout plus the braking), and it rests where
+    the arm is then; the hand with it: the inertial feedforward keeps the soft wrist from swinging the
+    hand on (without it, 0.4 s more above 1 cm/s)."""
     rig = servo_rig()
     rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, 0.15, 0.0)), 1.5)
     last_target = rig.sim.now - 20_000
     braking_s = float(np.max(np.abs(rig.servo.qd_command) / np.array(PARAMS.acceleration_limits_rad_s2)))
-    stop_by = last_target + (PARAMS.deadman_timeout_s + braking_s) * 1e6
+    assert braking_s > PARAMS.deadman_timeout_s - PARAMS.deadman_slowdown_s, "the braking, not the ramp, sets the stop"
+    stop_by = last_target + (PARAMS.deadman_slowdown_s + braking_s) * 1e6
     rig.sim.run_until(int(stop_by) + 2000)
     assert rig.servo.ctx.metrics["stopped"] == 1.0 and rig.servo.ctx.metrics["deadman_stops"] == 1
     np.testing.assert_array_equal(rig.servo.qd_command, 0.0)
+    assert any(np.array_equal(rig.servo.q_ref, state.position) for state in rig.states[-60:]), \
+        "the reference rests on the arm as it was when the reference stopped"
     rig.sim.run_for(0.5)
     times = np.array([state.utime for state in rig.states])
     hand = np.array([grasp(state)[:3, 3] for state in rig.states])
@@ -180,8 +198,8 @@ def test_the_reference_moves_with_the_arms_sampling_time_not_with_when_its_state
                 sim.publish("WAM_STATE", state)
             return servo.q_ref
 
-    regular = reference_after([2_000] * 40)
-    jittered = reference_after([2_000 + (700 if i % 2 else -700) for i in range(40)])
+    regular = reference_after([2_000] * 20)  # within the target's deadman slowdown, which goes by arrivals
+    jittered = reference_after([2_000 + (700 if i % 2 else -700) for i in range(20)])
     assert np.abs(regular - np.array(DESCRIPTION.arm.neutral_rad)).max() > 1e-4, "the reference moved"
     np.testing.assert_allclose(jittered, regular, atol=1e-12)
 

@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 from ait import msgs
 from ait.robot.description import load_description
 from ait.robot.kinematics import jacobian
-from services.servo.goal import HOLD, POSE, ROTATION, TRANSLATION, VELOCITY, AxisCommand, Gains, follow
+from services.servo.goal import HOLD, POSE, ROTATION, TRANSLATION, VELOCITY, AxisCommand, Gains, follow, slowed
 from services.servo.task_space import clip_norm, joint_velocities, rotated, rotation_error, rotation_vector, solve
 
 DESCRIPTION = load_description()
@@ -100,6 +100,15 @@ def test_a_pose_is_approached_at_most_at_the_max_speed_plus_the_feed_forward():
     np.testing.assert_allclose(twist, [0.2, 0.01, 0.0])
     _, near = follow(TRANSLATION, command(POSE, pose=(0.01, 0, 0)), np.zeros(3), np.zeros(3), GAINS, DT)
     np.testing.assert_allclose(near, [0.04, 0, 0])
+
+
+def test_a_slowed_command_goes_at_its_share_of_the_speed():
+    _, twist = follow(TRANSLATION, slowed(command(VELOCITY, velocity=(0.1, 0, 0)), 0.25), np.zeros(3), np.zeros(3),
+                      GAINS, DT)
+    np.testing.assert_allclose(twist, [0.025 + 4.0 * 0.025 * DT, 0, 0])
+    target = command(POSE, pose=(1.0, 0.0, 0.0), velocity=(0.0, 0.01, 0.0), max_speed=0.2)
+    _, twist = follow(TRANSLATION, slowed(target, 0.5), np.zeros(3), np.zeros(3), GAINS, DT)
+    np.testing.assert_allclose(twist, [0.1, 0.005, 0.0])
 
 
 def test_a_target_that_is_no_pose_has_no_orientation_to_read():
