@@ -11,7 +11,8 @@ hand moves (the simulated subject reaching), SIGKILLs the service's process (its
 watches the arm for ``WATCH_S`` from WAM_STATE (the arm's own clock, so that the listener's pauses
 do not count), and waits for the restarted service's first healthy heartbeat. Motion comes from
 the grasp frame's forward kinematics; a speed is taken over ``SPEED_WINDOW_US`` of the arm's time.
-The cases that run in lockstep (injected loss, adversarial users) are :mod:`.chaos_lockstep`'s.
+The cases that run in lockstep (injected loss, the upstream kills again, adversarial users) are
+:mod:`.chaos_lockstep`'s.
 """
 
 import os
@@ -40,7 +41,7 @@ from services import NAMES, load
 KILLED = ("servo", "assist", "decoder", "subject", "perception", "camera", "trials", "monitor",
           "emulator")
 CASES = ("kill", "malformed", "absurd")
-LOCKSTEP_CASES = ("loss", "adversarial")  # ait.launcher.chaos_lockstep's
+LOCKSTEP_CASES = ("loss", "upstream", "adversarial")  # ait.launcher.chaos_lockstep's
 UPSTREAM = ("assist", "decoder", "subject")  # whose death must stop the hand (the servo's: the standby goes on)
 STOP_WITHIN_S = 0.3
 MOVING_M_S = 0.03  # a case starts once the hand moves this fast

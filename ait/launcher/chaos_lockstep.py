@@ -4,6 +4,10 @@ pairs them: ``--cases loss,adversarial``.
 - **loss**: the ARAT block of AIT trials on every object, with and without injected loss
   (:mod:`ait.runtime.loss`; by default 20 % on USER_COMMAND, SERVO_TARGET, OBJECTS and WAM_STATE),
   on the same block seeds: the successes each way, the messages lost, limit violations.
+- **upstream**: the real-time kills of the assist, the decoder and the subject, in lockstep: each
+  killed (:meth:`~ait.runtime.Lockstep.kill`) mid-motion in an ARAT AIT trial on the 5 cm cube, the
+  three at the same moment of the same trial for each repeat; the time to stop and the path after,
+  measured as in real time.
 - **adversarial**: trials of a user who pushes at full speed (the most the contract lets a user ask
   for) in random directions with random grasps: scripted teleop, a new random script per pair of
   trials, run once in DC and once in AIT on the ARAT scene with the 5 cm cube; workspace and
@@ -33,7 +37,16 @@ import yaml
 
 from ait import msgs
 from ait.contract import ARM_FAULTS
-from ait.launcher.chaos import WAM, fault_kind
+from ait.launcher.chaos import (
+    MOVING_M_S,
+    STOP_WITHIN_S,
+    UPSTREAM,
+    WAM,
+    fault_kind,
+    path_after_m,
+    speeds,
+    time_to_stop_s,
+)
 from ait.robot.description import load_description
 from ait.validation import MAX_USER_SPEED_M_S
 
@@ -43,6 +56,9 @@ REFERENCE_SLACK_M = 1e-3  # beyond the servo's tolerance: its guard is first-ord
 FULL_SPEED_M_S = MAX_USER_SPEED_M_S * (1 - 1e-9)  # as the decoder clips: the contract's ceiling
 SEGMENT_S = (0.3, 2.0)  # an adversarial script's segments last this long, uniformly
 ADVERSARIAL_SCENE = "arat_cube_50mm"
+KILL_AFTER_S = (1.5, 8.0)  # an upstream kill comes once the hand moves, after a time uniform in this
+KILL_WATCH_S = 1.5  # the arm watched this long after it
+KILL_OBJECT = "cube_50mm"
 ADVERSARIAL_SERVICES = ("emulator", "servo", "assist", "teleop")  # OBJECTS from the ground-truth stand-in
 
 
@@ -68,8 +84,8 @@ def adversarial_script(rng: np.random.Generator, seconds: float) -> list[dict]:
     return segments
 
 
-def pair_seed(seed: int, pair: int) -> int:
-    return int(np.random.SeedSequence(seed, spawn_key=(zlib.crc32(b"adversarial"), pair)).generate_state(1)[0])
+def pair_seed(seed: int, pair: int, case: bytes = b"adversarial") -> int:
+    return int(np.random.SeedSequence(seed, spawn_key=(zlib.crc32(case), pair)).generate_state(1)[0])
 
 
 # --- watching one rig -------------------------------------------------------------------------------------
@@ -170,6 +186,37 @@ def adversarial_trial(base, seed: int, pair: int, mode: str, seconds: float, fol
     return {"pair": pair, "mode": mode, "script": script.name, **watcher.summary(), "handler_errors": errors}
 
 
+def upstream_kill(base, seed: int, repeat: int, name: str, decoder_path: Path) -> dict:
+    """``name`` killed once the hand moves, after the repeat's time, in the repeat's ARAT AIT trial on the
+    study rig ``base``: the time to stop and the path after, as ``ait rig chaos`` measures them in real time."""
+    from ait.rig.lockstep import compose
+    from ait.robot.kinematics import grasp_pose
+    from ait.study.runner import StudyConfig, block_rig
+
+    description = load_description()
+    trial_seed = pair_seed(seed, repeat, b"upstream")
+    config = StudyConfig(protocol="arat", subject=1, modes=("ait",), trials=1, seed=trial_seed, rig=base)
+    t_us, hand = [], []
+
+    def on_state(channel: str, data: bytes, now: int) -> None:
+        state = msgs.wam_state_t.decode(data)
+        t_us.append(state.utime)
+        hand.append(grasp_pose(description, state.position)[:3, 3])
+
+    with compose(block_rig(config, KILL_OBJECT, "ait", decoder_path)) as sim:
+        sim.tap("WAM_STATE", on_state)
+        sim.run_for(float(np.random.default_rng(trial_seed).uniform(*KILL_AFTER_S)))
+        moving = lambda: speeds(np.array(t_us[-20:]), np.array(hand[-20:]))[-1] > MOVING_M_S  # noqa: E731
+        sim.run_for(60.0, stop_when=moving)
+        speed, kill_us = float(speeds(np.array(t_us[-20:]), np.array(hand[-20:]))[-1]), sim.now
+        sim.kill(name)
+        sim.run_for(KILL_WATCH_S)
+    started_us, t_us, hand = t_us[0], np.array(t_us), np.array(hand)
+    stop_s = time_to_stop_s(t_us, speeds(t_us, hand), kill_us)
+    return {"service": name, "repeat": repeat, "speed_m_s": speed, "killed_after_s": (kill_us - started_us) / 1e6,
+            "stop_s": None if stop_s is None else float(stop_s), "path_m": float(path_after_m(t_us, hand, kill_us))}
+
+
 def loss_block(config, obj: str, decoder_path: Path) -> dict:
     """One ARAT block of ``config`` (a StudyConfig) on ``obj``: its successes and what the watch saw."""
     from ait.study.runner import block_rig, run_block
@@ -193,6 +240,15 @@ def adversarial_case(base, seed: int, trials: int, seconds: float, folder: Path,
     folder.mkdir(parents=True, exist_ok=True)
     return run_all(jobs, [(adversarial_trial, base, seed, index // 2, ("dc", "ait")[index % 2], seconds, folder)
                           for index in range(trials)])
+
+
+def upstream_case(base, seed: int, repeats: int, folder: Path, jobs: int) -> list[dict]:
+    """Every upstream service killed ``repeats`` times; each repeat's kills in the same trial at the same moment."""
+    from ait.study.runner import StudyConfig, decoder_file
+
+    decoder_path = decoder_file(StudyConfig(protocol="arat", subject=1, rig=base).profile, seed, folder)
+    return run_all(jobs, [(upstream_kill, base, seed, repeat, name, decoder_path) for repeat in range(repeats)
+                          for name in UPSTREAM])
 
 
 def loss_case(base, seed: int, fraction: float, channels: tuple[str, ...], trials: int, folder: Path,
@@ -232,6 +288,21 @@ def adversarial_report(results: list[dict], seconds: float) -> str:
     return "\n".join(lines) + "\n"
 
 
+def upstream_report(results: list[dict]) -> str:
+    lines = [f"upstream kills in lockstep: ARAT AIT trials on the {KILL_OBJECT}, a repeat's kills at one moment",
+             f"  {'killed':<10} {'n':>2}  {'at cm/s p50':>11}  {'stop p50 / max':>15}  {'path 0.5 s p50 / max':>20}"]
+    for name in UPSTREAM:
+        mine = [r for r in results if r["service"] == name]
+        stops = [np.inf if r["stop_s"] is None else r["stop_s"] for r in mine]
+        late = sum(stop > STOP_WITHIN_S for stop in stops)
+        paths = [r["path_m"] * 1e3 for r in mine]
+        lines.append(f"  {name:<10} {len(mine):>2}  {np.median([r['speed_m_s'] for r in mine]) * 100:>11.1f}  "
+                     f"{np.median(stops) * 1e3:>6.0f} / {max(stops) * 1e3:.0f} ms  "
+                     f"{np.median(paths):>11.0f} / {max(paths):.0f} mm"
+                     + ("  ok" if not late else f"  {late} over {STOP_WITHIN_S * 1e3:.0f} ms"))
+    return "\n".join(lines) + "\n"
+
+
 def loss_report(results: list[dict], fraction: float, channels: tuple[str, ...]) -> str:
     lines = [f"injected loss: {fraction:.0%} on {', '.join(channels)}, ARAT AIT blocks, paired seeds",
              f"  {'object':<12} {'lossless':>9} {'lossy':>6} {'lost msgs':>10}  violations  faults"]
@@ -254,11 +325,14 @@ def lockstep_chaos(args, folder: Path) -> int:
     folder.mkdir(parents=True, exist_ok=True)
     for case in args.cases:
         # --config and --set over each case's own rig, whose services and OBJECTS source are its own
-        base = RigConfig.load(args.config, args.overrides, study_rig() if case == "loss" else adversarial_rig(),
+        base = RigConfig.load(args.config, args.overrides, adversarial_rig() if case == "adversarial" else study_rig(),
                               fixed=("services", "objects_from"))
         if case == "loss":
             results = loss_case(base, args.seed, args.loss, args.loss_channels, args.loss_trials, folder, args.jobs)
             text = loss_report(results, args.loss, args.loss_channels)
+        elif case == "upstream":
+            results = upstream_case(base, args.seed, args.repeats, folder, args.jobs)
+            text = upstream_report(results)
         elif case == "adversarial":
             results = adversarial_case(base, args.seed, args.adversarial_trials, args.adversarial_seconds,
                                        folder / "adversarial", args.jobs)

@@ -82,7 +82,8 @@ def add_parser(subparsers) -> None:
 
     chaos = commands.add_parser("chaos", help="kill each service of a rig of its own in turn while the arm moves, "
                                               "and report time to stop, motion, faults and restarts")
-    chaos.add_argument("--repeats", type=int, default=5, help="kills of each service (default 5)")
+    chaos.add_argument("--repeats", type=int, default=5, help="kills of each service, in real time and in the "
+                                                              "upstream case (default 5)")
     chaos.add_argument("--services", type=_names, default=KILLED, metavar="A,B",
                        help=f"services to kill, in turn (default {','.join(KILLED)}; servo: the one commanding)")
     chaos.add_argument("--cases", type=_names, default=CASES, metavar="A,B",

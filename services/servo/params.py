@@ -37,9 +37,9 @@ class ServoParams:
                                        "wrist's light links overshoot their reference most)")
     acceleration_limits_rad_s2: Joints = param((2.0, 2.0, 4.0, 4.0, 8.0, 8.0, 8.0), "joint acceleration limits")
     # joint control
-    velocity_gains_n_m_s: Joints = param((25.0, 40.0, 10.0, 12.0, 0.25, 0.5, 0.15),
+    velocity_gains_n_m_s: Joints = param((25.0, 40.0, 10.0, 12.0, 0.25, 1.5, 0.15),
                                          "P of the joint-velocity loop (J5 + J7 below inertia / period of "
-                                         "their light mode, 0.69)")
+                                         "their light mode, 0.69; J6 carries the hand, 10)")
     integral_gains_n_m: Joints = param((150.0, 300.0, 60.0, 100.0, 3.0, 10.0, 1.0),
                                        "I of the joint-velocity loop (N m per rad of reference lead)")
     feedforward_time_constant_s: float = param(0.005, "the reference's acceleration, fed forward as M(q) times it, "

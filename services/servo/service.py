@@ -244,8 +244,6 @@ class Servo(Service):
         if guard < 1.0:
             qd = qd * guard
             self.ctx.metrics["box_guarded_steps"] += 1
-        if stopping and not qd.any() and self.qd_command.any():  # the reference came to rest: the arm, a few
-            self.q_ref = q.copy()  # mrad past it or short of it, is held where it is, not pulled back or on
         self.qd_command = qd
         self.q_ref = self.q_ref + qd * dt
         return qd, yielding

@@ -1,5 +1,6 @@
 """``ait rig chaos``'s lockstep cases: excursions past limits on hand-made values, the adversarial
-user's scripts, and (slow) an adversarial trial and a lossy ARAT block on the real services."""
+user's scripts, and (slow) an adversarial trial, a lossy ARAT block and an upstream kill on the real
+services."""
 
 import dataclasses
 
@@ -16,8 +17,10 @@ from ait.launcher.chaos_lockstep import (
     excursion,
     loss_block,
     pair_seed,
+    upstream_kill,
+    upstream_report,
 )
-from ait.study.runner import StudyConfig, decoder_file
+from ait.study.runner import StudyConfig, decoder_file, study_rig
 from services.teleop.script import load_script
 
 
@@ -68,3 +71,15 @@ def test_a_lossy_block_loses_what_it_injects_on_the_same_seeds(tmp_path):
     commands = results[1]["samples"] / 500 / lossy.profile.bin_s
     assert 2 * 0.15 * commands < results[1]["dropped"] < 2 * 0.25 * commands
     assert results[0]["violations"] == results[1]["violations"] == 0
+
+
+@pytest.mark.slow
+def test_a_killed_assist_stops_the_hand_within_300_ms_and_the_report_says_so(tmp_path):
+    decoder_path = decoder_file(StudyConfig(protocol="arat", subject=1).profile, 0, tmp_path)
+    result = upstream_kill(study_rig(), 0, 0, "assist", decoder_path)
+    assert result["speed_m_s"] > 0.03 and result["killed_after_s"] > 1.5
+    assert result["stop_s"] is not None and result["stop_s"] < 0.3, result
+    assert 0.0 < result["path_m"] < 0.03
+    others = [{**result, "service": name} for name in ("decoder", "subject")]
+    report = upstream_report([result, *others])
+    assert report.count(" ok") == 3 and f"{result['stop_s'] * 1e3:.0f} / {result['stop_s'] * 1e3:.0f} ms" in report

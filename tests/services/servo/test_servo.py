@@ -135,11 +135,11 @@ def test_the_forearm_against_an_obstacle_stalls_ramps_down_and_recovers(servo_ri
     assert all(state.safety == ACTIVE for state in rig.states[100:])
 
 
-def test_the_deadman_brakes_from_the_slowdown_on_and_holds_the_arm_where_it_stops(servo_rig):
+def test_the_deadman_brakes_from_the_slowdown_on(servo_rig):
     """A target late by a bin starts the braking, so the reference rests by the later of the timeout
-    and the slowdown plus the braking time (not the timeout plus the braking), and it rests where
-    the arm is then; the hand with it: the inertial feedforward keeps the soft wrist from swinging the
-    hand on (without it, 0.4 s more above 1 cm/s)."""
+    and the slowdown plus the braking time (not the timeout plus the braking); the hand with it: the
+    inertial feedforward keeps the soft wrist from swinging the hand on (without it, 0.4 s more above
+    1 cm/s)."""
     rig = servo_rig()
     rig.drive(lambda t: target(translation=Target.TARGET_VELOCITY, linear_velocity=(0.0, 0.15, 0.0)), 1.5)
     last_target = rig.sim.now - 20_000
@@ -149,8 +149,6 @@ def test_the_deadman_brakes_from_the_slowdown_on_and_holds_the_arm_where_it_stop
     rig.sim.run_until(int(stop_by) + 2000)
     assert rig.servo.ctx.metrics["stopped"] == 1.0 and rig.servo.ctx.metrics["deadman_stops"] == 1
     np.testing.assert_array_equal(rig.servo.qd_command, 0.0)
-    assert any(np.array_equal(rig.servo.q_ref, state.position) for state in rig.states[-60:]), \
-        "the reference rests on the arm as it was when the reference stopped"
     rig.sim.run_for(0.5)
     times = np.array([state.utime for state in rig.states])
     hand = np.array([grasp(state)[:3, 3] for state in rig.states])
