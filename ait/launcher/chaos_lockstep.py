@@ -203,12 +203,14 @@ def upstream_kill(base, seed: int, repeat: int, name: str, decoder_path: Path) -
         t_us.append(state.utime)
         hand.append(grasp_pose(description, state.position)[:3, 3])
 
+    def latest_speed() -> float:
+        return float(speeds(np.array(t_us[-20:]), np.array(hand[-20:]))[-1])
+
     with compose(block_rig(config, KILL_OBJECT, "ait", decoder_path)) as sim:
         sim.tap("WAM_STATE", on_state)
         sim.run_for(float(np.random.default_rng(trial_seed).uniform(*KILL_AFTER_S)))
-        moving = lambda: speeds(np.array(t_us[-20:]), np.array(hand[-20:]))[-1] > MOVING_M_S  # noqa: E731
-        sim.run_for(60.0, stop_when=moving)
-        speed, kill_us = float(speeds(np.array(t_us[-20:]), np.array(hand[-20:]))[-1]), sim.now
+        sim.run_for(60.0, stop_when=lambda: latest_speed() > MOVING_M_S)
+        speed, kill_us = latest_speed(), sim.now
         sim.kill(name)
         sim.run_for(KILL_WATCH_S)
     started_us, t_us, hand = t_us[0], np.array(t_us), np.array(hand)
