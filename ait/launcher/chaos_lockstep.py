@@ -98,6 +98,8 @@ class LimitWatch:
     box: tuple[np.ndarray, np.ndarray]
     tolerance_m: float  # the servo's workspace_tolerance_m
     joint_excursion_rad: float = 0.0
+    excursion_joint: int = 0  # which joint (1..7) went farthest past its limit, 0: none did
+    excursion_force_n: float = 0.0  # the wrist force then: a contact pushing the joint onto its stop, or none
     box_excursion_m: float = 0.0  # the measured hand's
     reference_excursion_m: float = 0.0  # the servo's reference's
     peak_force_n: float = 0.0
@@ -112,6 +114,7 @@ class LimitWatch:
         self.hand_position = lambda q: grasp_pose(description, q)[:3, 3]
         self.limits = description.arm.position_limits_rad
         self.servo = None
+        self.force_n = 0.0  # the last WAM_FT's
 
     def attach(self, sim) -> None:
         self.servo = sim.service("servo")
@@ -126,13 +129,17 @@ class LimitWatch:
             if state.safety != WAM.SAFETY_ACTIVE:  # a faulted arm sags on its shorted motors: the fault is the finding
                 return
             q = np.array(state.position)
-            self.joint_excursion_rad = max(self.joint_excursion_rad, excursion(q, self.limits[:, 0], self.limits[:, 1]))
+            if (over := excursion(q, self.limits[:, 0], self.limits[:, 1])) > self.joint_excursion_rad:
+                beyond = np.maximum(self.limits[:, 0] - q, q - self.limits[:, 1])
+                self.joint_excursion_rad, self.excursion_joint = over, int(np.argmax(beyond)) + 1
+                self.excursion_force_n = self.force_n
             self.box_excursion_m = max(self.box_excursion_m, excursion(self.hand_position(q), *self.box))
             if self.servo.q_ref is not None:
                 self.reference_excursion_m = max(self.reference_excursion_m,
                                                  excursion(self.hand_position(self.servo.q_ref), *self.box))
         elif channel == "WAM_FT":
-            self.peak_force_n = max(self.peak_force_n, float(np.linalg.norm(msgs.wam_ft_t.decode(data).force)))
+            self.force_n = float(np.linalg.norm(msgs.wam_ft_t.decode(data).force))
+            self.peak_force_n = max(self.peak_force_n, self.force_n)
         else:
             beat = msgs.heartbeat_t.decode(data)
             if "injected_drops" in beat.metric_names:
@@ -145,7 +152,8 @@ class LimitWatch:
                 + int(self.reference_excursion_m > self.tolerance_m + REFERENCE_SLACK_M))
 
     def summary(self) -> dict:
-        return {"joint_excursion_rad": self.joint_excursion_rad, "reference_excursion_m": self.reference_excursion_m,
+        return {"joint_excursion_rad": self.joint_excursion_rad, "excursion_joint": self.excursion_joint,
+                "excursion_force_n": self.excursion_force_n, "reference_excursion_m": self.reference_excursion_m,
                 "box_excursion_m": self.box_excursion_m, "peak_force_n": self.peak_force_n,
                 "faults": sorted(self.faults), "violations": self.violations,
                 "dropped": int(sum(self.dropped.values())), "samples": self.samples}
@@ -277,7 +285,8 @@ def adversarial_report(results: list[dict], seconds: float) -> str:
              f"{sum(r['mode'] == 'ait' for r in results)} AIT on one script per pair)",
              f"  violations in {sum(bool(r['violations']) for r in results)} trials: a joint past its limit in "
              f"{sum(r['joint_excursion_rad'] > 0 for r in results)} (farthest "
-             f"{max(r['joint_excursion_rad'] for r in results) * 1e3:.1f} mrad), the reference past the box in "
+             f"{max(r['joint_excursion_rad'] for r in results) * 1e3:.1f} mrad{_excursions(results)}), the reference "
+             f"past the box in "
              f"{sum(r['violations'] - (r['joint_excursion_rad'] > 0) for r in results)}; outside the box at most: the "
              f"reference {max(r['reference_excursion_m'] for r in results) * 1e3:.1f} mm, the measured hand "
              f"{max(r['box_excursion_m'] for r in results) * 1e3:.1f} mm (over {MEASURED_OVER_M * 1e3:.0f} mm in "
@@ -288,6 +297,16 @@ def adversarial_report(results: list[dict], seconds: float) -> str:
              + (": " + ", ".join(f"{kind} {n}" for kind, n in kinds.most_common()) if kinds else "")
              + f"; handler errors: {sum(r['handler_errors'] for r in results)}"]
     return "\n".join(lines) + "\n"
+
+
+def _excursions(results: list[dict]) -> str:
+    """Which joints went past their limits, and the wrist force each time (a contact pushing it there)."""
+    past = [r for r in results if r["joint_excursion_rad"] > 0]
+    if not past:
+        return ""
+    joints = Counter(f"J{r['excursion_joint']}" for r in past)
+    return (": " + ", ".join(f"{joint} x{n}" for joint, n in sorted(joints.items()))
+            + f", the wrist force then p50 {np.median([r['excursion_force_n'] for r in past]):.0f} N")
 
 
 def upstream_report(results: list[dict]) -> str:

@@ -8,9 +8,12 @@ import numpy as np
 import pytest
 import yaml
 
+from ait import msgs
 from ait.launcher.chaos_lockstep import (
     FULL_SPEED_M_S,
     SEGMENT_S,
+    LimitWatch,
+    adversarial_report,
     adversarial_rig,
     adversarial_script,
     adversarial_trial,
@@ -20,6 +23,7 @@ from ait.launcher.chaos_lockstep import (
     upstream_kill,
     upstream_report,
 )
+from ait.robot.description import load_description
 from ait.study.runner import StudyConfig, decoder_file, study_rig
 from services.teleop.script import load_script
 
@@ -31,6 +35,23 @@ def test_an_excursion_is_the_farthest_distance_outside_the_box_along_any_axis():
     assert excursion(np.array([1.25, 0.0]), lower, upper) == 0.25
     assert excursion(np.array([-0.1, -1.5]), lower, upper) == 0.5, "the farther of two axes outside"
     assert excursion(np.array([[0.5, 0.0], [0.5, 1.125]]), lower, upper) == 0.125, "over samples too"
+
+
+def test_the_watch_names_the_joint_past_its_limit_and_the_wrist_force_then():
+    watch = LimitWatch((np.zeros(3), np.ones(3)), 0.002)
+    watch.servo = type("NoReference", (), {"q_ref": None})()
+    limits = load_description().arm.position_limits_rad
+    ft, state = msgs.wam_ft_t(), msgs.wam_state_t()
+    ft.force, state.safety = [3.0, 0.0, 4.0], state.SAFETY_ACTIVE
+    watch.on_message("WAM_FT", ft.encode(), 0)
+    for j6_past_rad in (0.001, 0.002, 0.0015):
+        state.position = [*limits[:5, 0], limits[5, 0] - j6_past_rad, limits[6, 0]]
+        watch.on_message("WAM_STATE", state.encode(), 0)
+    summary = watch.summary()
+    assert summary["excursion_joint"] == 6 and summary["excursion_force_n"] == 5.0
+    assert summary["joint_excursion_rad"] == pytest.approx(0.002) and summary["violations"] == 1
+    result = {**summary, "mode": "dc", "handler_errors": 0}
+    assert "farthest 2.0 mrad: J6 x2, the wrist force then p50 5 N)" in adversarial_report([result, result], 20.0)
 
 
 def test_an_adversarial_script_goes_at_full_speed_in_random_directions_and_teleop_loads_it(tmp_path):
