@@ -93,7 +93,7 @@ class Servo(Service):
                             arm.position_limits_rad[:, 1] - p.joint_margin_rad)
         self.speed_limits = np.array(p.velocity_fractions) * arm.velocity_limits_rad_s
         self.accel_limits = np.array(p.acceleration_limits_rad_s2)
-        self.slowdown_us = p.deadman_slowdown_s * 1e6
+        self.slowdown_us, self.timeout_us = p.deadman_slowdown_s * 1e6, p.deadman_timeout_s * 1e6
         self.gains = (Gains(p.pose_gain_per_s, p.leash_m), Gains(p.pose_gain_per_s, p.leash_rad))
         self.profile = find_profile(p.default_profile)
         self.target: msgs.servo_target_t | None = None
@@ -314,13 +314,13 @@ class Servo(Service):
     def _stopping(self, now: int) -> bool:
         """The deadman: no valid target for the timeout (or none yet). The arm brakes within the
         acceleration limits and holds the pose where it stops."""
-        return self.target is None or now - self.target_us > self.params.deadman_timeout_s * 1e6
+        return self.target is None or now - self.target_us > self.timeout_us
 
     def _freshness(self, now: int) -> float:
         """The share of its speed the target is followed at: all of it until ``deadman_slowdown_s``, then
         less and less, to none at the deadman's timeout. A stop that starts when the timeout ends takes
         the timeout plus the braking; this one brakes from the slowdown on."""
-        age_us, slowdown_us, timeout_us = now - self.target_us, self.slowdown_us, self.params.deadman_timeout_s * 1e6
+        age_us, slowdown_us, timeout_us = now - self.target_us, self.slowdown_us, self.timeout_us
         if age_us <= slowdown_us:
             return 1.0
         return max(0.0, (timeout_us - age_us) / (timeout_us - slowdown_us))  # not called past the timeout
